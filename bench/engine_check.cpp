@@ -19,6 +19,7 @@
 #include "engine/rng.hpp"
 #include "engine/simulation.hpp"
 #include "physics/initial_state.hpp"
+#include "theory/eos.hpp"
 
 using namespace hardshock;
 
@@ -81,7 +82,7 @@ int main(int argc, char** argv) {
     const double u_rms = std::sqrt(2.0 * e1 / static_cast<double>(n));
     const double rate = 2.0 * static_cast<double>(sim.counters().collisions) / (static_cast<double>(n) * t_run);
     const double ratio = rate / (std::sqrt(2.0 * std::numbers::pi) * g.diameter * g.number_density * u_rms);
-    const double b2 = enskog_b2(eta);
+    const double b2 = hardshock::theory::enskog_b2(eta);
     const double err = ratio / b2 - 1.0;
     const double drift = std::abs(e1 - e0) / e0;
     const bool pass = std::abs(err) < 0.005 && drift < 1e-12 && problems == 0;

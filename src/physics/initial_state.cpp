@@ -1,13 +1,13 @@
 #include "physics/initial_state.hpp"
 
+#include "theory/eos.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
 namespace hardshock {
-
-double enskog_b2(double eta) { return (1.0 - 7.0 * eta / 16.0) / ((1.0 - eta) * (1.0 - eta)); }
 
 SystemGeometry make_geometry(std::size_t n, double eta, double aspect) {
   SystemGeometry g;
@@ -16,7 +16,7 @@ SystemGeometry make_geometry(std::size_t n, double eta, double aspect) {
   g.aspect_ratio = aspect;
   // lambda1 = 1 and n d^2 = 4 eta / pi  =>  d = (4 eta / pi) sqrt(2 pi) b2(eta).
   const double nd2 = 4.0 * eta / std::numbers::pi;
-  g.diameter = nd2 * std::sqrt(2.0 * std::numbers::pi) * enskog_b2(eta);
+  g.diameter = nd2 * std::sqrt(2.0 * std::numbers::pi) * theory::enskog_b2(eta);
   g.number_density = nd2 / (g.diameter * g.diameter);
   const double area = static_cast<double>(n) / g.number_density;
   g.ly = std::sqrt(area / aspect);

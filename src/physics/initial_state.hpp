@@ -19,9 +19,6 @@ struct SystemGeometry {
   double number_density = 0;  ///< n1 = N / (Lx Ly) (lambda1^-2)
 };
 
-/// Henderson's contact value b2(eta) = (1 - 7 eta/16) / (1 - eta)^2.
-double enskog_b2(double eta);
-
 /// Geometry with lambda1 = 1/(sqrt(2 pi) d n b2(eta)) = 1 as the length unit.
 SystemGeometry make_geometry(std::size_t n, double packing_fraction, double aspect_ratio);
 
