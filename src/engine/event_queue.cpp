@@ -7,8 +7,9 @@ namespace hardshock {
 
 void CalendarQueue::reset(std::size_t n, double t0, double width) {
   node_.assign(n, Node{kNever, kNone, kNone});
-  // Twice as many buckets as ids (rounded to a power of two): with about two events popped per
-  // bucket the window spans about four events per id, so few predictions land in the overflow.
+  // Twice as many buckets as ids (a power of two): at kEventsPerBucket events popped per bucket
+  // the window spans about 16 events per id, so predictions rarely land in the overflow (fewer
+  // buckets measured slower at N = 10^6, though they would save 6 bytes per disk).
   std::size_t nb = 16;
   while (nb < 2 * n) nb *= 2;
   bucket_head_.assign(nb, kNone);
@@ -164,10 +165,11 @@ bool CalendarQueue::load_next_bucket() {
 
 void CalendarQueue::new_window() {
   // Every bucket is consumed; only the overflow remains. Re-tune the width to the measured
-  // event rate (about two popped events per bucket), start the window at the earliest event.
+  // event rate (about kEventsPerBucket popped per bucket), start the window at the earliest event.
   const double span = nb_ * width_;
   if (popped_in_window_ > 0) {
-    width_ = std::clamp(2.0 * span / static_cast<double>(popped_in_window_), width_ / 64, width_ * 64);
+    width_ = std::clamp(kEventsPerBucket * span / static_cast<double>(popped_in_window_), width_ / 64,
+                        width_ * 64);
   } else {
     width_ *= 4;  // an empty window: events are sparse, widen
   }

@@ -1,11 +1,12 @@
 #pragma once
 // One future event per disk, in a calendar queue (Paul 2007; Smallenburg 2022):
 // - a sorted "current" block holding the events of the present bucket (a short sorted array
-//   read from the front: with about two events per bucket a pop is an index increment),
+//   read from the front: a pop is an index increment),
 // - nb buckets of width w ahead of it, each an unsorted intrusive doubly linked list,
 // - an overflow list for events beyond the calendar window, redistributed when the window ends.
 // Insert, remove and update are O(1) outside the current block and O(k) inside it, for k
-// events in the current bucket (k is about two; an insertion sort orders a loaded bucket).
+// events in the current bucket (k is about kEventsPerBucket; an insertion sort orders a loaded
+// bucket).
 // Events of equal time pop in id order, so the order never depends on the history of updates.
 // The bucket width re-tunes itself to the event rate whenever the window wraps, so the
 // queue stays O(1)-amortized as the gas heats, cools or compresses.
@@ -25,6 +26,11 @@ namespace hardshock {
 class CalendarQueue {
  public:
   static constexpr double kNever = std::numeric_limits<double>::infinity();
+  /// Mean events popped per bucket the width is tuned to. Eight rather than Paul's one or two:
+  /// the sorted current block stays short (insertion is O(k)), fewer buckets means fewer empty
+  /// ones to step over, and the prefetch walk ahead lands nearer the coming events (measured
+  /// with bench_engine: +7% at N = 32,400, +12% at N = 10^6 over two; 16 is no better).
+  static constexpr double kEventsPerBucket = 8.0;
 
   CalendarQueue() = default;
   /// n ids; first window starts at t0 with bucket width `width` (tau1).

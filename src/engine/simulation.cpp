@@ -144,7 +144,7 @@ void Simulation::resort() {
     if (e.partner >= 0) e.partner = new_of_old[e.partner];
   grid_.relabel(new_of_old);
   queue_.permute(new_of_old);
-  ahead_ = -1;
+  ahead_ = ahead2_ = -1;
 }
 
 // ---------------------------------------------------------------- predictions ----------
@@ -259,9 +259,9 @@ std::size_t Simulation::gather_any(std::int32_t base_cell, std::span<const CellG
 
 // The earliest collision of disk i (at now_) among the n gathered candidates: returns the index
 // of the first candidate reaching it if that is strictly earlier than `best` (then updated),
-// else n. Every candidate's time is computed and masked, branch-free. The vector paths do the
-// same IEEE operations in the same order on every lane, so the result is bit-identical whatever
-// the vector width (no FMA anywhere).
+// else n. Candidates are tested in vector groups; a group with no approaching hit skips the
+// root. The vector paths do the same IEEE operations in the same order on every lane, so the
+// result is bit-identical whatever the vector width (no FMA anywhere).
 //
 // For a pair at relative position r = r0 + g t (r0 = x0_i - x0_j - image shift, g = v_i - v_j):
 // r(now) = r0 + g now, b = r.g, c = r.r - d^2, disc = b^2 - g^2 c. Bannerman et al. (2014): an
@@ -301,13 +301,15 @@ std::size_t Simulation::earliest(std::int32_t i, std::size_t n, const CellGrid::
     const __m128d c = _mm_sub_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), s2);
     const __m128d v2 = _mm_add_pd(_mm_mul_pd(dvx, dvx), _mm_mul_pd(dvy, dvy));
     const __m128d disc = _mm_sub_pd(_mm_mul_pd(bdot, bdot), _mm_mul_pd(v2, c));
+    const __m128i ids = _mm_set_epi32(j1, j1, j0, j0);
+    const __m128d not_self = _mm_castsi128_pd(_mm_xor_si128(_mm_cmpeq_epi32(ids, self), _mm_set1_epi32(-1)));
+    const __m128d hit = _mm_and_pd(_mm_and_pd(_mm_cmplt_pd(bdot, zero), _mm_cmpgt_pd(disc, zero)), not_self);
+    // No approaching hit in either lane: both would be +inf, skip the root (exact).
+    if (_mm_movemask_pd(hit) == 0) continue;
     const __m128d root = _mm_add_pd(
         now, _mm_div_pd(c, _mm_sub_pd(_mm_sqrt_pd(_mm_max_pd(disc, zero)), bdot)));
     const __m128d overlapped = _mm_cmple_pd(c, zero);
     const __m128d t = _mm_or_pd(_mm_and_pd(overlapped, now), _mm_andnot_pd(overlapped, root));
-    const __m128i ids = _mm_set_epi32(j1, j1, j0, j0);
-    const __m128d not_self = _mm_castsi128_pd(_mm_xor_si128(_mm_cmpeq_epi32(ids, self), _mm_set1_epi32(-1)));
-    const __m128d hit = _mm_and_pd(_mm_and_pd(_mm_cmplt_pd(bdot, zero), _mm_cmpgt_pd(disc, zero)), not_self);
     const __m128d tt = _mm_or_pd(_mm_and_pd(hit, t), _mm_andnot_pd(hit, never));
     const __m128d better = _mm_cmplt_pd(tt, lane_best);
     lane_best = _mm_or_pd(_mm_and_pd(better, tt), _mm_andnot_pd(better, lane_best));
@@ -376,19 +378,23 @@ std::size_t Simulation::earliest(std::int32_t i, std::size_t n, const CellGrid::
     const __m256d c = _mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), s2); \
     const __m256d v2 = _mm256_add_pd(_mm256_mul_pd(dvx, dvx), _mm256_mul_pd(dvy, dvy)); \
     const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(bdot, bdot), _mm256_mul_pd(v2, c)); \
-    const __m256d root = _mm256_add_pd( \
-        now, _mm256_div_pd(c, _mm256_sub_pd(_mm256_sqrt_pd(_mm256_max_pd(disc, zero)), bdot))); \
-    const __m256d t = _mm256_blendv_pd(root, now, _mm256_cmp_pd(c, zero, _CMP_LE_OQ)); \
     const __m256i ids = _mm256_set_epi64x(j3, j2, j1, j0); \
     const __m256d self_mask = _mm256_castsi256_pd(_mm256_cmpeq_epi64(ids, self)); \
     const __m256d hit = _mm256_andnot_pd( \
         self_mask, _mm256_and_pd(_mm256_cmp_pd(bdot, zero, _CMP_LT_OQ), _mm256_cmp_pd(disc, zero, _CMP_GT_OQ))); \
+    const __m256i kcur = kk; \
+    kk = _mm256_add_epi64(kk, four); \
+    /* Most groups of four hold no approaching hit: their lanes would all be +inf, so skipping \
+       the square root and division changes nothing (exact, not an approximation). */ \
+    if (_mm256_movemask_pd(hit) == 0) continue; \
+    const __m256d root = _mm256_add_pd( \
+        now, _mm256_div_pd(c, _mm256_sub_pd(_mm256_sqrt_pd(_mm256_max_pd(disc, zero)), bdot))); \
+    const __m256d t = _mm256_blendv_pd(root, now, _mm256_cmp_pd(c, zero, _CMP_LE_OQ)); \
     const __m256d tt = _mm256_blendv_pd(never, t, hit); \
     const __m256d better = _mm256_cmp_pd(tt, lane_best, _CMP_LT_OQ); \
     lane_best = _mm256_blendv_pd(lane_best, tt, better); \
     lane_k = _mm256_castpd_si256( \
-        _mm256_blendv_pd(_mm256_castsi256_pd(lane_k), _mm256_castsi256_pd(kk), better)); \
-    kk = _mm256_add_epi64(kk, four); \
+        _mm256_blendv_pd(_mm256_castsi256_pd(lane_k), _mm256_castsi256_pd(kcur), better)); \
   }
 
 // The same computation four lanes wide, for CPUs with AVX2 (chosen at run time). Without
@@ -442,6 +448,26 @@ std::size_t Simulation::earliest_avx2(std::int32_t i, std::size_t n, const CellG
 
 // Prefetches the cells (member counts and slot blocks) the coming event of disk j will scan,
 // the cells a crossing leaves and enters, and the partner's records for a pair event.
+// The third stage of the pipeline: the records of the disks in the neighbourhood of j, whose
+// slot blocks prefetch_neighbourhood fetched an event earlier (so reading them does not stall).
+void Simulation::prefetch_candidates(std::int32_t j) const {
+  const Ev& e = ev_[j];
+  const CellGrid::CellClass& k = grid_.cell_class(e.cell);
+  const int kind = e.pending & 3u;
+  const std::span<const CellGrid::Image> images =
+      kind == kCross ? grid_.fresh_images(k, e.pending >> 2) : grid_.images(k);
+  const std::int32_t* const slots = grid_.slot_data();
+  const std::uint16_t* const count = grid_.count_data();
+  const int lc = grid_.log_capacity();
+  const std::int32_t base = e.cell;  // fresh_images are relative to the cell being left, as in scan
+  for (const CellGrid::Image& im : images) {
+    const std::int32_t c = base + im.delta;
+    const std::int32_t* blk = slots + (static_cast<std::size_t>(c) << lc);
+    const std::size_t n = std::min<std::size_t>(count[c], std::size_t{1} << lc);
+    for (std::size_t q = 0; q < n; ++q) prefetch(&kin_[blk[q]]);
+  }
+}
+
 void Simulation::prefetch_neighbourhood(std::int32_t j) const {
   const Ev& e = ev_[j];
   const CellGrid::CellClass& k = grid_.cell_class(e.cell);
@@ -531,7 +557,8 @@ void Simulation::predict_all() {
     if (t < kNever) { sum += t - now_; ++finite; }
   }
   const double mean_dt = finite ? sum / static_cast<double>(finite) : 1.0;
-  const double width = std::max(1e-300, 2.0 * mean_dt / std::max<double>(1.0, n));
+  const double width =
+      std::max(1e-300, CalendarQueue::kEventsPerBucket * mean_dt / std::max<double>(1.0, n));
   std::vector<double> times(n);
   for (std::int32_t i = 0; i < n; ++i) times[i] = queue_.time(i);
   queue_.reset(kin_.size(), now_, width);
@@ -696,7 +723,9 @@ void Simulation::loop(const Rule& rule, double t_end, std::span<SystemEvent* con
             prefetch(&ev_[n2]);
             prefetch(queue_.node_address(n2));
           }
+          if (ahead2_ >= 0) prefetch_candidates(ahead2_);
           if (ahead_ >= 0) prefetch_neighbourhood(ahead_);
+          ahead2_ = ahead_;
           ahead_ = n2;
           const std::int32_t n1 = queue_.peek(1);
           if (n1 >= 0) prefetch_neighbourhood(n1);

@@ -10,11 +10,12 @@
 // dropped lazily by per-disk event counters. The clock is rebased every 16 tau1 (at fixed marks,
 // never at system events) so |v t| stays small and long runs keep precision.
 //
-// Performance (see bench/bench_engine.cpp): the pair test is branch-free and vectorised (SSE2
-// always, AVX2 when the CPU has it, bit-identical results either way), candidates are gathered
+// Performance (see bench/bench_engine.cpp): the pair test is vectorised (SSE2 always, AVX2 when
+// the CPU has it, bit-identical results either way; a vector group with no approaching hit skips
+// the square root and division), candidates are gathered
 // from fixed-capacity cell slot blocks, the per-disk state is two 32-byte records, disks are
 // renumbered in cell order every 32 events per disk (callers always see their own order), and
-// large systems prefetch the coming events' data.
+// large systems prefetch the coming events' data in three stages (records, cells, candidates).
 //
 // Units: lengths lambda1, speeds u_rms1, times tau1, unit mass.
 #include <cstdint>
@@ -197,6 +198,7 @@ class Simulation {
   std::size_t earliest_avx2(std::int32_t i, std::size_t n, const CellGrid::Image* img, bool shifted,
                             double& best) const;
   void prefetch_neighbourhood(std::int32_t j) const;
+  void prefetch_candidates(std::int32_t j) const;
   void predict(std::int32_t i);  // full: every neighbour image
   void schedule(std::int32_t i);
   void predict_all();
@@ -219,6 +221,7 @@ class Simulation {
   bool use_avx2_ = false;    // the pair kernel's vector width, chosen at run time
   bool deep_prefetch_ = false;  // prefetch two events ahead (systems far beyond the cache)
   std::int32_t ahead_ = -1;     // disk whose records were prefetched at the previous event
+  std::int32_t ahead2_ = -1;    // disk whose neighbour cells were prefetched at the previous event
   CellGrid grid_;
   CalendarQueue queue_;
   EngineCounters counters_;
