@@ -95,14 +95,40 @@ void CellGrid::finish_build() {
   const auto ncols = static_cast<std::int32_t>(columns_.size());
   const double d = geom_.diameter;
 
+  // A cell far from the top and bottom rows, in a column whose neighbour columns (two either
+  // side) have the same rows, sees exactly what the cell below it sees, one row up: its images are those shifted by
+  // one cell and its class is the same. Most cells are such (shock runs regrid often, and this
+  // is most of the cost of a regrid).
+  std::vector<std::uint8_t> repeats(nc, 0);
+  for (std::int32_t g = 0; g < ncols; ++g) {
+    const Column& col = columns_[g];
+    auto same_rows = [&](std::int32_t h) {
+      if (h < 0 || h >= ncols) {
+        if (!geom_.periodic_x) return true;  // a wall: nothing there, the same for every row
+        h = (h + ncols) % ncols;
+      }
+      return columns_[h].ny == col.ny && columns_[h].hy == col.hy;
+    };
+    // Two columns either side: a face crossing into the next column meets the images of that
+    // column's cells, which reach one column further.
+    if (!same_rows(g - 2) || !same_rows(g - 1) || !same_rows(g + 1) || !same_rows(g + 2)) continue;
+    for (std::int32_t r = 4; r + 4 < col.ny; ++r) repeats[col.first + r] = 1;
+  }
+
   // Every neighbour image of every cell: rectangles closer than d in that image.
   std::vector<std::int32_t> img_off(nc + 1, 0);
   std::vector<Img> imgs;
   imgs.reserve(static_cast<std::size_t>(nc) * 9);
   for (std::int32_t cell = 0; cell < nc; ++cell) {
+    const std::size_t begin = imgs.size();
+    if (repeats[cell]) {
+      for (std::int32_t m = img_off[cell - 1]; m < img_off[cell]; ++m)
+        imgs.push_back({imgs[m].cell + 1, imgs[m].sx, imgs[m].sy});
+      img_off[cell + 1] = static_cast<std::int32_t>(imgs.size());
+      continue;
+    }
     const Rect a = rect(cell);
     const std::int32_t gcol = cell_[cell].col;
-    const std::size_t begin = imgs.size();
     for (std::int32_t dg = -1; dg <= 1; ++dg) {
       std::int32_t g2 = gcol + dg, sx = 0;
       if (g2 < 0 || g2 >= ncols) {
@@ -142,6 +168,10 @@ void CellGrid::finish_build() {
   std::vector<Img> fresh[4], mapped;
   std::vector<std::int32_t> targets;
   for (std::int32_t cell = 0; cell < nc; ++cell) {
+    if (repeats[cell]) {
+      cell_[cell].cls = cell_[cell - 1].cls;
+      continue;
+    }
     CellClass k{};
     const Rect r = rect(cell);
     for (int f = 0; f < 4; ++f) {

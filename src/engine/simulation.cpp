@@ -549,16 +549,17 @@ void Simulation::predict_all() {
   // First pass on a provisional queue to learn the event times, then size the calendar. The
   // provisional width is tiny: every event lands in the overflow list, O(1) each.
   queue_.reset(kin_.size(), now_, 1e-300);
-  double sum = 0.0;
-  std::size_t finite = 0;
+  // The event rate is sum 1/dt over the disks (harmonic, not n / mean dt: in a shock the dense
+  // gas by the piston sets the rate while the dilute gas ahead dominates the mean dt, and a
+  // width from the mean would put thousands of events in a bucket until the window re-tunes).
+  double rate = 0.0;
   for (std::int32_t i = 0; i < n; ++i) {
     predict(i);
-    const double t = queue_.time(i);
-    if (t < kNever) { sum += t - now_; ++finite; }
+    const double dt = queue_.time(i) - now_;
+    if (dt > 0 && dt < kNever) rate += 1.0 / dt;
   }
-  const double mean_dt = finite ? sum / static_cast<double>(finite) : 1.0;
   const double width =
-      std::max(1e-300, CalendarQueue::kEventsPerBucket * mean_dt / std::max<double>(1.0, n));
+      rate > 0 ? std::max(1e-300, CalendarQueue::kEventsPerBucket / rate) : 1.0;
   std::vector<double> times(n);
   for (std::int32_t i = 0; i < n; ++i) times[i] = queue_.time(i);
   queue_.reset(kin_.size(), now_, width);

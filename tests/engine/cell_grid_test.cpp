@@ -69,6 +69,8 @@ std::vector<Case> cases() {
     for (int py = 0; py < 2; ++py) {
       out.push_back({"uniform", {12.0, 3.0, px == 1, py == 1, 0.3}, false});
       out.push_back({"uniform-small", {1.0, 0.7, px == 1, py == 1, 0.2}, false});  // 2-4 cells
+      // Many rows: interior cells take their images and class from the row below (finish_build).
+      out.push_back({"uniform-tall", {4.0, 6.0, px == 1, py == 1, 0.1}, false});
       out.push_back({"slabs", {30.0, 2.0, px == 1, py == 1, 0.05}, true});
       out.push_back({"slabs-coarse", {8.0, 1.3, px == 1, py == 1, 0.09}, true, 8});
     }
