@@ -70,8 +70,9 @@ std::vector<KeySpec> build_schema() {
        "tau1", "times (after thermalization) of the particle snapshots"});
   add({"sampling.snapshot_realizations", K::Integer, "1", 0, 1e7, false, false, {}, "-",
        "particle snapshots are written for this many first realizations"});
-  add({"neighbour.cell_occupancy", K::Real, "1.0", 0, 1e3, true, false, {}, "disks",
-       "target mean number of disks per neighbour cell (cells are never smaller than d)"});
+  add({"neighbour.cell_occupancy", K::Real, "0.0", 0, 1e3, false, false, {}, "disks",
+       "target mean number of disks per neighbour cell, 0: automatic from the local packing fraction "
+       "(about 3 at eta 0.012, 1 at 0.1; cells are never smaller than d)"});
   add({"neighbour.regrid_interval", K::Real, "0.1", 0, 1e9, false, false, {}, "tau1",
        "rebuild the density-adapted cell grid this often (0: never)"});
   return s;

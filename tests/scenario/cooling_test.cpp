@@ -150,8 +150,11 @@ TEST_F(CoolingTest, ElasticHandOffKeepsTheGasIntact) {
   EXPECT_EQ(s["haff_temperature_ratio"].get<double>(), 1.0);
   EXPECT_TRUE(s["clustering_time"].is_null());
   EXPECT_EQ(s["energy_dissipated"].get<double>(), 0.0);
-  // Enskog: one collision per disk per mean free time.
-  EXPECT_NEAR(s["collisions_per_disk_over_local_time"].get<double>(), 1.0, 0.02);
+  // Enskog: one collision per disk per mean free time. The count is about Poisson: relative
+  // standard error 1/sqrt(collisions) (2% for the ~2,500 here), tolerance 4 of them.
+  const double se = 1.0 / std::sqrt(s["collisions"].get<double>());
+  EXPECT_NEAR(s["collisions_per_disk_over_local_time"].get<double>(), 1.0, 4 * se)
+      << "collisions " << s["collisions"].get<double>();
 }
 
 TEST_F(CoolingTest, FollowsHaffsLawAtEps095) {
