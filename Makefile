@@ -15,6 +15,8 @@ validate: build
 	cd build && ctest -L validate --output-on-failure -j $(JOBS) --timeout 3000
 bench: build
 	./build/bin/bench_engine
+soak: build
+	./build/bin/soak --collisions $(or $(COLLISIONS),1e9)
 asan: deps
 	@cmake --preset asan >/dev/null
 	@cmake --build --preset asan -j $(JOBS)
