@@ -2,8 +2,11 @@
 # Reproduces the paper: runs every experiment of paper/*.toml (reusing finished runs whose
 # resolved config is unchanged), analyzes them, draws every figure and writes paper/REPORT.md.
 #   paper/run_paper.sh          quick mode: the paper's physics (N = 30,000, same parameters),
-#                               one or two realizations per run (under 15 minutes on 2 cores)
+#                               2 realizations for the headline, 4 per cooling run, 1 for every
+#                               other run (under 15 minutes on 2 cores)
 #   FULL=1 paper/run_paper.sh   the paper's 50-realization ensembles
+# Runs with fewer realizations than JOBS run side by side (JOBS at a time, --jobs 1 each); the
+# outputs do not depend on --jobs, so this only changes the wall time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 HS=${HS:-build/bin/hardshock}
@@ -17,43 +20,65 @@ log() { printf '[paper] %s\n' "$*" >&2; }
 # realizations: the paper's 50 in FULL mode, else the quick count given.
 real() { if [ "$FULL" = 1 ]; then echo 50; else echo "$1"; fi; }
 
-shock() {  # name toml quick_realizations [--set ...]
-  local name=$1 toml=$2 q=$3
-  shift 3
+shock() {  # name toml quick_realizations jobs [--set ...]
+  local name=$1 toml=$2 q=$3 j=$4
+  shift 4
   log "run $name"
-  "$HS" run "paper/$toml" --out "$ROOT/$name" --skip-if-done --jobs "$JOBS" \
+  "$HS" run "paper/$toml" --out "$ROOT/$name" --skip-if-done --jobs "$j" \
     --set run.realizations="$(real "$q")" "$@" >/dev/null
   if [ ! -f "$ROOT/$name/analysis.json" ] || [ "$ROOT/$name/fields.h5" -nt "$ROOT/$name/analysis.json" ]; then
     "$HS" analyze "$ROOT/$name" >/dev/null
   fi
 }
 
-shock headline headline.toml 2
+# At most JOBS background tasks at a time; a failed task fails the script at the end.
+PIDS=()
+FAILED=0
+spawn() {
+  while [ "$(jobs -rp | wc -l)" -ge "$JOBS" ]; do wait -n || FAILED=1; done
+  "$@" &
+  PIDS+=($!)
+}
+drain() {
+  local p
+  for p in "${PIDS[@]}"; do wait "$p" || FAILED=1; done
+  PIDS=()
+  if [ "$FAILED" != 0 ]; then log "a run failed (see above)"; exit 1; fi
+}
+# Threads per run: all of them for an ensemble, else one run per core side by side.
+each() { if [ "$FULL" = 1 ]; then echo "$JOBS"; else echo 1; fi; }
+maybe_spawn() { if [ "$FULL" = 1 ]; then "$@"; else spawn "$@"; fi; }
+
+shock headline headline.toml 2 "$JOBS"
 for pair in "10 5" "20 10" "40 20"; do
   set -- $pair
-  shock "eq_ratio_up$1_us$2" "eq_ratio_up$1_us$2.toml" 1
+  maybe_spawn shock "eq_ratio_up$1_us$2" "eq_ratio_up$1_us$2.toml" 1 "$(each)"
 done
 for r in 1.0 1.5 2.0 2.5 3.0; do
   for e in 0.80 0.90 0.95; do
-    shock "grid_r${r}_eps${e}" "grid_r${r}_eps${e}.toml" 1
+    maybe_spawn shock "grid_r${r}_eps${e}" "grid_r${r}_eps${e}.toml" 1 "$(each)"
   done
 done
+drain
 # Hugoniot (eps = 0.95) and D(u_p) (eps = 0.90): u_p/u* from 0.1 to 3 with u* = 10.
 UPS=1,2,3,5,10,15,20,25,30
-for sw in hugoniot velocity; do
-  log "sweep $sw"
-  "$HS" sweep "paper/$sw.toml" --vary piston.speed=$UPS --set run.realizations="$(real 1)" \
-    --out "$ROOT/$sw" --jobs "$JOBS" >/dev/null
-done
-# Homogeneous cooling: tau_clust at eta 0.05-0.25 for each eps (N = 10,000).
-if "$HS" config | grep -q '"cooling"'; then
+sweep() {
+  log "sweep $1"
+  "$HS" sweep "paper/$1.toml" --vary piston.speed=$UPS --set run.realizations="$(real 1)" \
+    --out "$ROOT/$1" --jobs "$2" >/dev/null
+}
+for sw in hugoniot velocity; do maybe_spawn sweep "$sw" "$(each)"; done
+drain
+# Homogeneous cooling: tau_clust at eta 0.05-0.25 for each eps (N = 10,000; about a second each).
+if "$HS" config | grep -Eq '^# what to simulate.*Allowed: one of .*\bcooling\b'; then
+  cool() {
+    log "cooling eta=$1 eps=$2"
+    "$HS" run paper/cooling.toml --out "$ROOT/cooling/eta$1_eps$2" --skip-if-done --jobs "$JOBS" \
+      --set system.packing_fraction=$1 --set collision.restitution=$2 \
+      --set run.realizations="$(real 4)" >/dev/null
+  }
   for eta in 0.05 0.10 0.15 0.20 0.25; do
-    for e in 0.80 0.90 0.95; do
-      log "cooling eta=$eta eps=$e"
-      "$HS" run paper/cooling.toml --out "$ROOT/cooling/eta${eta}_eps${e}" --skip-if-done --jobs "$JOBS" \
-        --set system.packing_fraction=$eta --set collision.restitution=$e \
-        --set run.realizations="$(real 1)" >/dev/null || log "cooling eta=$eta eps=$e failed (see above)"
-    done
+    for e in 0.80 0.90 0.95; do cool "$eta" "$e"; done
   done
 else
   log "cooling scenario not available in this build: skipped"
