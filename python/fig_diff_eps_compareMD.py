@@ -74,7 +74,9 @@ def main(argv=None):
     if marked:
         ax.plot([], [], marker="v", color="0.4", ms=5, ls="none", label="pull-back minimum (analysis.h5)")
     ax.legend(loc="lower right")
-    fig.suptitle("shock front", fontsize=9)
+    shared = [k for k, get in (("up", lambda r: r.up), ("ustar", lambda r: r.ustar), ("eps", lambda r: r.eps))
+              if len({repr(get(r)) for r in runs}) == 1]
+    fig.suptitle("shock front" + (", " + runs[0].describe(tuple(shared)) if shared else ""), fontsize=9)
     C.save(fig, args.out, LABEL)
     for r in runs:
         r.close()

@@ -4,7 +4,8 @@ u* = 10, eps = 0.95).
 
 (a) ensemble temperature profiles T/T1 against lab x at several times (colour = time), the
     piston positions marked; (b) the peak temperature and the temperature at the piston face
-    against time (shock/peak_temperature, shock/piston_temperature of fields.h5, +-1 stderr),
+    against time (shock/peak_temperature, shock/piston_temperature of fields.h5, +-1 stderr;
+    both end when the front reaches the far wall, where the shock reflects),
     with the elastic jump temperature (`hardshock theory shock --up U`) and the level 8% of
     E_A = u*^2/2 (T/T1 = 0.08 u*^2) for reference.
 
@@ -40,7 +41,13 @@ def main(argv=None):
     count = run.optional("fields.h5", f"{frame}/count")
     if count is not None and count.shape == T.shape:
         T = np.where(count > 0, T, np.nan)
-    times = args.times or list(np.linspace(t[-1] / args.count, t[-1], args.count))
+    # Once the front reaches the far wall the shock reflects: nothing after that belongs to the
+    # piston-driven shock, so profiles and curves stop at the last sample before it.
+    t_wall = run.wall_time()
+    t_last = float(t[t < t_wall][-1]) if np.isfinite(t_wall) and (t < t_wall).any() else float(t[-1])
+    if np.isfinite(t_wall):
+        C.note(f"the front reaches the far wall at t = {t_wall:.3g} τ₁: curves end at t = {t_last:.3g}")
+    times = args.times or list(np.linspace(t_last / args.count, t_last, args.count))
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(7.4, 3.0), constrained_layout=True,
                                  gridspec_kw={"width_ratios": [1.35, 1]})
     norm = mcolors.Normalize(vmin=0, vmax=max(times))
@@ -79,7 +86,8 @@ def main(argv=None):
         except C.MissingData as e:
             C.note(f"{e}: curve skipped")
             continue
-        C.band(bx, ts, v, se, col, label=lab)
+        keep = ts <= t_last + 1e-9
+        C.band(bx, ts[keep], v[keep], se[keep] if se is not None else None, col, label=lab)
         drawn = True
     th = C.Theory(args.binary)
     if th.available():
@@ -100,7 +108,7 @@ def main(argv=None):
     bx.set_xlabel(C.TIME)
     bx.set_ylabel(C.TEMP)
     bx.set_ylim(0, bx.get_ylim()[1] * 1.04)
-    bx.set_xlim(0, t[-1])
+    bx.set_xlim(0, t_last)
     bx.legend(loc="upper right", bbox_to_anchor=(1, 0.9))
     C.panel_title(bx, 1, "peak and piston temperature")
     fig.suptitle(run.describe(("up", "ustar", "eps")), fontsize=9)

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Draw every figure of a manifest, skipping (with a clear note) those whose inputs are missing.
 
-usage: make_figures.py MANIFEST.json [--out OUTDIR] [--binary HS] [--only LABEL ...] [--strict]
+usage: make_figures.py MANIFEST.json [--out OUTDIR] [--binary HS] [--only LABEL ...] [--strict] [--force]
        make_figures.py --list
 
 Manifest (JSON; relative paths are relative to the manifest's directory):
@@ -21,7 +21,8 @@ An entry is either
 Labels are the paper's figure labels (fig_<label>.py next to this file; `--list` shows them with
 their inputs). A figure whose run/csv is missing, or all of whose runs are missing, is skipped;
 missing runs of a list are dropped (and their labels). Each figure writes OUTDIR/<label>.png
-and .pdf. Exit code: 0 when nothing failed (skips are not failures unless --strict), 1 otherwise.
+and .pdf; a figure whose PNG and PDF are newer than all its inputs (run files, CSV, its script,
+the hardshock_plots package, the manifest, the binary) is kept unless --force. Exit code: 0 when nothing failed (skips are not failures unless --strict), 1 otherwise.
 """
 from __future__ import annotations
 
@@ -138,6 +139,32 @@ def build_argv(label, entry, base: Path, out: str, binary: str | None):
     return argv, None
 
 
+def newest_input(fargv, out, extra) -> float:
+    """The newest modification time among a figure's inputs: the files of every run directory
+    and every file named on its command line (not the output directory), plus `extra`."""
+    newest = 0.0
+    outp = Path(out).resolve()
+    for tok in fargv:
+        pth = Path(tok)
+        if not pth.exists() or pth.resolve() == outp:
+            continue
+        files = [f for f in pth.iterdir() if f.is_file()] if pth.is_dir() else [pth]
+        for f in files:
+            newest = max(newest, f.stat().st_mtime)
+    for f in extra:
+        if f and Path(f).exists():
+            newest = max(newest, Path(f).stat().st_mtime)
+    return newest
+
+
+def up_to_date(label, fargv, out, extra) -> bool:
+    """Both OUT/label.png and .pdf exist and are newer than every input."""
+    outs = [Path(out) / f"{label}.{ext}" for ext in ("png", "pdf")]
+    if not all(o.is_file() for o in outs):
+        return False
+    return min(o.stat().st_mtime for o in outs) >= newest_input(fargv, out, extra)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("manifest", nargs="?")
@@ -146,6 +173,9 @@ def main(argv=None):
     p.add_argument("--only", nargs="+", metavar="LABEL", help="draw only these labels")
     p.add_argument("--strict", action="store_true", help="a skipped figure counts as a failure")
     p.add_argument("--list", action="store_true", help="list the figure labels and their inputs")
+    p.add_argument("--force", action="store_true",
+                   help="redraw every figure (default: a figure newer than all its inputs, its script, the "
+                        "hardshock_plots package, the manifest and the binary is kept)")
     args = p.parse_args(argv)
     found = scripts()
     if args.list:
@@ -177,6 +207,11 @@ def main(argv=None):
         if why:
             note(f"{label}: skipped: {why}")
             skipped.append(label)
+            continue
+        extra = [found[label], mpath, binary or None] + sorted((HERE / "hardshock_plots").glob("*.py"))
+        if not args.force and up_to_date(label, fargv, out, extra):
+            note(f"{label}: up to date (newer than its inputs): kept")
+            done.append(label)
             continue
         note(f"{label}: fig_{label}.py {' '.join(fargv)}")
         try:

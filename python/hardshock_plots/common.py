@@ -372,6 +372,19 @@ class Run:
                 return _interp_finite(t, per[realization], t_want)
         return _interp_finite(t, self.dataset("fields.h5", "shock/front_position"), t_want)
 
+    def wall_time(self, margin: float = 2.0) -> float:
+        """First sample time (tau1) at which the lab-frame front (x_p + distance) passes
+        Lx - margin, i.e. the shock reaches the far wall and reflects (inf if it never does;
+        the summary's D fit uses the same rule)."""
+        lx = self.lx
+        f = self.optional("fields.h5", "shock/front_position")
+        if f is None or not math.isfinite(lx):
+            return math.inf
+        t = self.dataset("fields.h5", "piston_frame/time")
+        lab = f + self.up * t
+        hit = np.nonzero(np.isfinite(lab) & (lab > lx - margin))[0]
+        return float(t[hit[0]]) if hit.size else math.inf
+
     def max_front(self) -> float:
         f = self.optional("fields.h5", "shock/front_position")
         if f is None or not np.isfinite(f).any():
@@ -384,6 +397,10 @@ class Run:
         if xp is None:
             return t_end, f"x_p = {fmt_num(self.up * t_end, 4)}"
         t = xp / self.up
+        tt = self.dataset("fields.h5", "piston_frame/time")
+        dt = float(tt[1] - tt[0]) if tt.size > 1 else 0.0
+        if t_end < t <= t_end + dt * (1 + 1e-9):
+            return t_end, f"x_p = {xp:.4g}"  # the last sample is the nearest one
         if t > t_end * (1 + 1e-9):
             note(f"{self.dir}: piston displacement {xp} not reached (run ends at x_p = "
                  f"{self.up * t_end:.4g}); using the last sample")

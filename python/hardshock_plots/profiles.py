@@ -33,10 +33,12 @@ def draw(args, label: str, title_hint: str = ""):
     drawn = 0
     xmax_auto = 0.0
     # equal piston displacement: the requested one, or the largest that every run reaches
-    reach = []
+    reach = []  # the largest displacement each run reaches, to within one sampling interval
     for r in runs:
         try:
-            reach.append(r.up * r.end_time())
+            tt = r.dataset("fields.h5", "piston_frame/time")
+            dt = float(tt[1] - tt[0]) if tt.size > 1 else 0.0
+            reach.append(r.up * (r.end_time() + dt))
         except C.MissingData:
             pass
     xp = args.displacement
