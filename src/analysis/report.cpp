@@ -371,6 +371,7 @@ struct SweepPoint {
   double D = kNaN, D_se = kNaN;
   double rho = kNaN, rho_se = kNaN, p = kNaN, p_se = kNaN, V = kNaN;
   double el_D = kNaN, el_rho = kNaN, el_p = kNaN, iso_D = kNaN, iso_rho = kNaN, iso_p = kNaN;
+  double ke = kNaN;  ///< piston-face T / E_A where the state is registered
   std::size_t n = 0;
 };
 
@@ -424,6 +425,7 @@ std::vector<SweepPoint> read_sweep(Source& s, const std::string& name, Missing& 
     q.iso_D = get(row, "isothermal_shock_speed");
     q.iso_rho = get(row, "isothermal_density_ratio");
     q.iso_p = get(row, "isothermal_pressure_ratio");
+    q.ke = get(row, "piston_kinetic_energy_over_activation");
     const RunParams rp = s.params(q.dir, RunParams{q.up, q.ustar, q.eps, kEta1Paper});
     q.eta1 = rp.eta1;
     q.eta1_from_config = rp.from_config;
@@ -763,6 +765,74 @@ ClaimResult claim_speed(Source& s, int which) {
   return c;
 }
 
+/// Least-squares slope of y(t) over [a, b) with its standard error from the residuals.
+Num slope_of(const std::vector<double>& t, const std::vector<double>& y, std::size_t a, std::size_t b) {
+  double n = 0, st = 0, sy = 0, stt = 0, sty = 0;
+  for (std::size_t k = a; k < b; ++k) {
+    if (!finite(y[k])) continue;
+    n += 1; st += t[k]; sy += y[k]; stt += t[k] * t[k]; sty += t[k] * y[k];
+  }
+  Num x;
+  if (n < 4) return x;
+  const double den = n * stt - st * st;
+  x.v = (n * sty - st * sy) / den;
+  const double icpt = (sy - x.v * st) / n;
+  double rss = 0;
+  for (std::size_t k = a; k < b; ++k)
+    if (finite(y[k])) rss += std::pow(y[k] - icpt - x.v * t[k], 2);
+  x.se = std::sqrt(rss / (n - 2) * n / den);
+  x.n = static_cast<std::size_t>(n);
+  x.over = "samples";
+  return x;
+}
+
+/// The front's speed relative to the piston (lambda1/tau1) from shock/front_position of
+/// fields.h5: the slowest 1-tau1 window (windows every 0.5 tau1 from t = 0.5, after the front
+/// forms) and the late speed (last third of the samples taken before the front reaches the far
+/// wall). A stall: slowest - 2 SE below a quarter of the late speed.
+struct FrontSpeeds {
+  Num slowest, late;
+  double at = kNaN;  ///< start of the slowest window (tau1)
+  bool ok() const { return slowest.ok() && late.ok() && late.v > 0; }
+  bool stalled() const { return ok() && slowest.v - 2 * slowest.se0() < 0.25 * late.v; }
+};
+
+FrontSpeeds front_speeds(Source& s, const std::string& run, Missing& m) {
+  FrontSpeeds fs;
+  const std::string rel = run + "/fields.h5";
+  const auto t = s.h5(rel, "piston_frame/time", m);
+  if (!t) return fs;
+  const auto f = s.h5(rel, "shock/front_position", m);
+  if (!f || f->data.size() != t->data.size() || t->data.size() < 8) return fs;
+  const RunParams p = s.params(run, nominal_for(run));
+  Missing ignore;
+  const json* sj = s.json_file(run + "/summary.json", ignore);
+  const double lx = jopt(sj, "lx");
+  std::size_t end = 0;  // samples before the front reaches Lx - 2 (as the summary's D fit)
+  for (std::size_t k = 0; k < t->data.size(); ++k) {
+    if (!finite(f->data[k])) continue;
+    if (finite(lx) && finite(p.up) && f->data[k] + p.up * t->data[k] > lx - 2.0) break;
+    end = k + 1;
+  }
+  const double dt = t->data[1] - t->data[0];
+  if (!(dt > 0) || end < 8) return fs;
+  fs.late = slope_of(t->data, f->data, 2 * end / 3, end);
+  const auto w = static_cast<std::size_t>(std::llround(1.0 / dt));
+  for (std::size_t a = static_cast<std::size_t>(std::llround(0.5 / dt)); w >= 4 && a + w <= end; a += std::max<std::size_t>(1, w / 2)) {
+    const Num q = slope_of(t->data, f->data, a, a + w);
+    if (q.ok() && (!fs.slowest.ok() || q.v < fs.slowest.v)) {
+      fs.slowest = q;
+      fs.at = t->data[a];
+    }
+  }
+  return fs;
+}
+
+std::string speeds_text(const FrontSpeeds& f) {
+  return "slowest 1-τ1 window " + fnum(f.slowest.v, 2) + " ± " + fnum(f.slowest.se, 2) + " λ1/τ1 at t = " +
+         fnum(f.at, 2) + " τ1, late " + fnum(f.late.v, 2) + " ± " + fnum(f.late.se, 2);
+}
+
 // (4) Pull-back for u_p/u* >= 1.5, none at 1.0 (eps = 0.95).
 ClaimResult claim_pullback(Source& s, bool strong) {
   ClaimResult c;
@@ -806,7 +876,58 @@ ClaimResult claim_pullback(Source& s, bool strong) {
   }
   c.ours = join(shown, "; ");
   finish(c, parts, m);
-  if (c.verdict == Verdict::kDisagree) c.note = join(bad, "; ");
+  if (c.verdict == Verdict::kDisagree) {
+    c.note = join(bad, "; ");
+    // What the front does where no pull-back was detected (stall or steady decay).
+    for (const auto& r : rs) {
+      Missing ignore;
+      const std::string run = grid_name(r, "0.95");
+      const json* j = s.json_file(run + "/analysis.json", ignore);
+      const auto present = jbool(j, run + "/analysis.json", "pullback_present", ignore);
+      if (!strong || !present || *present) continue;  // only where no pull-back was found
+      const FrontSpeeds f = front_speeds(s, run, ignore);
+      if (f.ok())
+        c.note += "; u_p/u* = " + r + ": front speed relative to the piston " + speeds_text(f) +
+                  (f.stalled() ? " (a stall, see 4c)" : " (no stall)");
+    }
+  }
+  return c;
+}
+
+// (4c) The front stalls with respect to the piston at u_p/u* = 1.5 (eps = 0.95).
+ClaimResult claim_stall(Source& s) {
+  ClaimResult c;
+  c.id = "4c";
+  c.section = "III.B";
+  c.claim = "At u_p/u* = 1.5 the shock front stalls with respect to the piston (ε = 0.95)";
+  c.paper = "stalls at u_p/u* = 1.5";
+  c.criterion = "grid_r1.5_eps0.95: a detected pull-back, or the front's slowest speed relative to the piston over "
+                "1-τ1 windows (t ≥ 0.5, fields.h5 shock/front_position) − 2 SE below ¼ of its late speed (last "
+                "third); the same measure at u_p/u* = 1.0 for contrast";
+  Missing m;
+  const std::string run = grid_name("1.5", "0.95"), rel = run + "/analysis.json";
+  const json* j = s.json_file(rel, m);
+  const auto present = jbool(j, rel, "pullback_present", m);
+  Missing mf;
+  const FrontSpeeds f = front_speeds(s, run, mf);
+  Verdict v = Verdict::kNotMeasured;
+  if (present && *present) {
+    v = Verdict::kAgree;
+    c.ours = "pull-back detected (depth " + fnum(jopt(j, "pullback_depth")) + " λ1)";
+  }
+  if (f.ok()) {
+    if (v != Verdict::kAgree) v = f.stalled() ? Verdict::kAgree : Verdict::kDisagree;
+    c.ours += std::string(c.ours.empty() ? "" : "; ") + speeds_text(f) + " (n = " +
+              std::to_string(s.realizations(run)) + ")";
+  } else if (v != Verdict::kAgree) {
+    m.merge(mf);
+  }
+  Missing ignore;
+  const FrontSpeeds f1 = front_speeds(s, grid_name("1.0", "0.95"), ignore);
+  if (f1.ok()) c.note = "u_p/u* = 1.0: " + speeds_text(f1) + (f1.stalled() ? " (also stalls)" : " (no stall)");
+  if (v == Verdict::kDisagree)
+    c.note = "the front never slows below ¼ of its late speed" + std::string(c.note.empty() ? "" : "; " + c.note);
+  finish(c, {v}, m);
   return c;
 }
 
@@ -868,22 +989,26 @@ ClaimResult claim_unstable(Source& s) {
   c.section = "III.B";
   c.claim = "The shocks become unstable for u_p/u* ≳ 1 (all ε); u_p/u* = 1.0 hard to discern";
   c.paper = "unstable for u_p/u* ≥ 1.5 at ε 0.80, 0.90, 0.95";
-  c.criterion = "grid analysis.json unstable (late transverse excess variance > 4 SE) in every run with u_p/u* ≥ 1.5; "
-                "u_p/u* = 1.0 listed, not judged";
+  c.criterion = "analysis.json unstable (late transverse excess variance > 4 SE) in the headline and every grid run with "
+                "u_p/u* ≥ 1.5; u_p/u* = 1.0 listed, not judged";
   Missing m;
   std::vector<Verdict> parts;
   std::vector<std::string> stable;
   int n_unstable = 0, n_judged = 0;
   std::string at1;
   c.detail_header = {"run", "unstable", "late excess variance", "counts"};
+  std::vector<std::pair<std::string, std::string>> cases = {{"headline", "2.0"}};
   for (const char* r : kGridR)
-    for (const char* e : kGridEps) {
-      const std::string run = grid_name(r, e), rel = run + "/analysis.json";
+    for (const char* e : kGridEps) cases.emplace_back(grid_name(r, e), r);
+  for (const auto& [run, r] : cases) {
+    {  // one run
+      const std::string rel = run + "/analysis.json";
+      const std::string e = run == "headline" ? "0.95 (headline)" : run.substr(run.size() - 4);
       Missing mr;
       const json* j = s.json_file(rel, mr);
       const auto u = jbool(j, rel, "unstable", mr);
       const Num ev{jopt(j, "late_excess_variance"), jopt(j, "late_excess_variance_stderr"), s.realizations(run)};
-      const bool judged = std::string(r) != "1.0";
+      const bool judged = r != "1.0";
       Verdict v = Verdict::kNotMeasured;
       if (u) v = *u ? Verdict::kAgree : Verdict::kDisagree;
       if (judged) {
@@ -899,35 +1024,44 @@ ClaimResult claim_unstable(Source& s) {
       }
       c.detail_rows.push_back({run, u ? (*u ? "yes" : "no") : "missing", ev.ok() ? show(ev) : "-", judged ? "yes" : "no (u_p/u* = 1.0)"});
     }
+  }
   if (n_judged > 0) c.ours = std::to_string(n_unstable) + " of " + std::to_string(n_judged) + " runs unstable" +
                              (at1.empty() ? "" : "; at 1.0: " + at1);
   finish(c, parts, m);
-  if (c.verdict == Verdict::kDisagree) c.note = "stable by the 4 SE rule: " + join(stable, ", ");
+  if (c.verdict == Verdict::kDisagree) {
+    std::vector<std::string> w;
+    for (const auto& run : stable) {
+      Missing ignore;
+      const json* j = s.json_file(run + "/analysis.json", ignore);
+      const double ev = jopt(j, "late_excess_variance"), se = jopt(j, "late_excess_variance_stderr");
+      w.push_back(run + " (" + fnum(ev) + " ± " + fnum(se, 2) + ", " + fnum(ev / se, 2) + " SE, n = " +
+                  std::to_string(s.realizations(run)) + ")");
+    }
+    c.note = "stable by the 4 SE rule: " + join(w, ", ");
+  }
   return c;
 }
 
-ClaimResult claim_fingers(Source& s, bool wavelength) {
+// (6b) More fingers at lower eps: a shorter late dominant wavelength. (The paper says nothing of
+// the fingers' amplitude against eps, so the excess variance is not judged against eps.)
+ClaimResult claim_fingers(Source& s) {
   ClaimResult c;
   c.section = "III.B";
   Missing m;
   std::vector<double> diffs, ses;
-  c.detail_header = {"u_p/u*", "ε 0.80", "ε 0.90", "ε 0.95", wavelength ? "λ(0.95) − λ(0.80)" : "EV(0.80) − EV(0.95)"};
+  c.detail_header = {"u_p/u*", "ε 0.80", "ε 0.90", "ε 0.95", "λ(0.95) − λ(0.80)"};
   for (const char* r : kGridR) {
     if (std::string(r) == "1.0") continue;
     Num val[3];
     for (int k = 0; k < 3; ++k) {
       const std::string run = grid_name(r, kGridEps[k]);
       Missing mr;
-      if (wavelength) {
-        val[k] = late_transverse(s, run, "dominant_wavelength", mr);
-      } else {
-        val[k] = summary_num(s, run, "analysis.json", "late_excess_variance", mr);
-      }
+      val[k] = late_transverse(s, run, "dominant_wavelength", mr);
       if (k != 1) m.merge(mr);
     }
     std::string dcell = "-";
     if (val[0].ok() && val[2].ok()) {
-      const double d = wavelength ? val[2].v - val[0].v : val[0].v - val[2].v;
+      const double d = val[2].v - val[0].v;
       const double se = std::hypot(val[0].se0(), val[2].se0());
       diffs.push_back(d);
       ses.push_back(se);
@@ -945,25 +1079,77 @@ ClaimResult claim_fingers(Source& s, bool wavelength) {
     pooled_se = std::sqrt(s2) / static_cast<double>(diffs.size());
     v = positive_verdict(pooled, pooled_se > 0 ? pooled_se : kNaN);
   }
-  if (wavelength) {
+  {
     c.id = "6b";
     c.claim = "More fingers at lower ε: shorter late dominant wavelength at ε = 0.80 than at 0.95 (u_p/u* ≥ 1.5)";
     c.paper = "λ(0.80) < λ(0.95)";
     c.criterion = "fields.h5 transverse/dominant_wavelength averaged over the last third of each run; mean over "
                   "u_p/u* of λ(0.95) − λ(0.80) > 2 SE";
     if (finite(pooled)) c.ours = "mean λ(0.95) − λ(0.80) = " + show(Num{pooled, pooled_se, diffs.size(), "u_p/u* pairs"}) + " λ1";
-  } else {
-    c.id = "6c";
-    c.claim = "More fingers at lower ε: larger late transverse excess variance at ε = 0.80 than at 0.95 (u_p/u* ≥ 1.5)";
-    c.paper = "EV(0.80) > EV(0.95)";
-    c.criterion = "grid analysis.json late_excess_variance ± stderr; mean over u_p/u* of EV(0.80) − EV(0.95) > 2 SE";
-    if (finite(pooled)) c.ours = "mean EV(0.80) − EV(0.95) = " + show(Num{pooled, pooled_se, diffs.size(), "u_p/u* pairs"});
   }
   finish(c, {v}, m);
   if (c.verdict == Verdict::kDisagree)
     c.note = pooled > 0 ? "the trend has the paper's sign but is within 2 SE (not significant)"
-                        : "the trend is reversed: " + std::string(wavelength ? "longer wavelength" : "smaller excess variance") +
-                              " at lower ε";
+                        : std::string("the trend is reversed: longer wavelength at lower ε");
+  return c;
+}
+
+// (6c, 6d) With increasing u_p/u* the instability becomes more prominent (late excess variance
+// grows) and the clusters more frequent (late dominant wavelength shrinks), for every eps.
+ClaimResult claim_ratio_trend(Source& s, bool wavelength) {
+  ClaimResult c;
+  c.section = "III.B";
+  Missing m;
+  std::vector<Verdict> parts;
+  std::vector<std::string> shown, bad;
+  c.detail_header = {"ε", "u_p/u* = 1.5", "u_p/u* = 2.0", "u_p/u* = 2.5", "u_p/u* = 3.0",
+                     wavelength ? "λ(1.5) − λ(highest)" : "EV(highest) − EV(1.5)", "verdict"};
+  for (const char* e : kGridEps) {
+    Num val[4];
+    std::vector<std::string> row = {e};
+    for (int k = 0; k < 4; ++k) {
+      const std::string run = grid_name(kGridR[k + 1], e);
+      Missing mr;
+      val[k] = wavelength ? late_transverse(s, run, "dominant_wavelength", mr)
+                          : summary_num(s, run, "analysis.json", "late_excess_variance", mr);
+      if (k == 0) m.merge(mr);
+      row.push_back(val[k].ok() ? show(val[k]) : "missing");
+    }
+    Verdict v = Verdict::kNotMeasured;
+    std::string dcell = "-";
+    int top = 3;  // the highest u_p/u* measured
+    while (top > 0 && !val[top].ok()) --top;
+    if (val[0].ok() && top > 0) {
+      const double d = wavelength ? val[0].v - val[top].v : val[top].v - val[0].v;
+      const double se = std::hypot(val[0].se0(), val[top].se0());
+      v = positive_verdict(d, se > 0 ? se : kNaN);
+      dcell = show(Num{d, se, 0, ""}) + (top < 3 ? std::string(" (vs ") + kGridR[top + 1] + ")" : "");
+      shown.push_back("ε " + std::string(e) + ": " + fnum(d) + " ± " + fnum(se, 2) +
+                      (top < 3 ? std::string(" (vs ") + kGridR[top + 1] + ")" : ""));
+      if (v == Verdict::kDisagree) bad.push_back("ε " + std::string(e) + (d > 0 ? " (within 2 SE)" : " (reversed)"));
+    }
+    parts.push_back(v);
+    row.push_back(dcell);
+    row.push_back(vcell(v));
+    c.detail_rows.push_back(row);
+  }
+  if (wavelength) {
+    c.id = "6d";
+    c.claim = "The clusters become more frequent with increasing u_p/u*: shorter late dominant wavelength at 3.0 than at 1.5, every ε";
+    c.paper = "λ(3.0) < λ(1.5)";
+    c.criterion = "fields.h5 transverse/dominant_wavelength averaged over the last third of each run; λ(1.5) − λ(3.0) "
+                  "(or the highest u_p/u* measured) > 2 SE for every ε";
+    if (!shown.empty()) c.ours = "λ(1.5) − λ(3.0) (λ1): " + join(shown, "; ");
+  } else {
+    c.id = "6c";
+    c.claim = "The instability becomes more prominent with increasing u_p/u*: larger late transverse excess variance at 3.0 than at 1.5, every ε";
+    c.paper = "more prominent with increasing u_p/u*";
+    c.criterion = "grid analysis.json late_excess_variance ± stderr; EV(3.0) (or the highest u_p/u* measured) − EV(1.5) "
+                  "> 2 SE for every ε";
+    if (!shown.empty()) c.ours = "EV(3.0) − EV(1.5): " + join(shown, "; ");
+  }
+  finish(c, parts, m);
+  if (c.verdict == Verdict::kDisagree) c.note = "not significant or reversed at " + join(bad, ", ");
   return c;
 }
 
@@ -1153,8 +1339,9 @@ ClaimResult claim_hugoniot(Source& s, bool isotherm) {
   std::vector<Verdict> parts;
   std::vector<std::string> bad;
   std::size_t used = 0;
+  std::vector<std::string> unrel;
   c.detail_header = {"u_p/u*", "registration", "V = v2/v1", "p2/p1 (MD)", "elastic p(V)", "isotherm p(V)",
-                     "ρ2/ρ1 MD / elastic / isothermal", "verdict"};
+                     "ρ2/ρ1 MD / elastic / isothermal", "T/E_A at registration", "verdict"};
   for (const auto& q : pts) {
     const bool in = isotherm ? q.ratio >= 0.3 - 1e-9 : q.ratio <= 0.2 + 1e-9;
     if (!in) continue;
@@ -1164,7 +1351,11 @@ ClaimResult claim_hugoniot(Source& s, bool isotherm) {
       pe = theory::elastic_hugoniot(q.V, q.eta1);
       pi = theory::isotherm_pressure(q.V, q.eta1, theory::relaxed_temperature_ratio(q.ustar));
     }
-    if (q.registration == "not_relaxed") {
+    const bool unrelaxed = q.registration == "not_relaxed";
+    // Never cooled to 8% E_A: on the elastic side it is not an end state at all; on the
+    // isotherm side it is judged as it stands (the paper says the end state lies there).
+    if (unrelaxed && isotherm) unrel.push_back(fpar(q.ratio) + (finite(q.ke) ? " (" + pct(q.ke) + ")" : ""));
+    if (unrelaxed && !isotherm) {
       m.add(q.dir + " (end state not relaxed)");
     } else if (!finite(q.p) || !finite(q.V)) {
       m.add(q.dir + " (pressure or volume ratio nan)");
@@ -1183,13 +1374,14 @@ ClaimResult claim_hugoniot(Source& s, bool isotherm) {
       v = band_verdict(q.p, q.p_se, lo, hi);
       ++used;
       if (v == Verdict::kDisagree)
-        bad.push_back("u_p/u* = " + fpar(q.ratio) + ": p2/p1 = " + fnum(q.p) + " vs " + fnum(isotherm ? pi : pe));
+        bad.push_back("u_p/u* = " + fpar(q.ratio) + ": p2/p1 = " + fnum(q.p) + " vs " + fnum(isotherm ? pi : pe) +
+                      (unrelaxed ? " (not relaxed, T = " + pct(q.ke) + " E_A)" : ""));
     }
     parts.push_back(v);
     const Num pm{q.p, q.p_se, q.n};
     c.detail_rows.push_back({fpar(q.ratio), q.registration.empty() ? "?" : q.registration, fnum(q.V),
                              finite(q.p) ? show(pm) : "nan", fnum(pe), fnum(pi),
-                             fnum(q.rho) + " / " + fnum(q.el_rho) + " / " + fnum(q.iso_rho), vcell(v)});
+                             fnum(q.rho) + " / " + fnum(q.el_rho) + " / " + fnum(q.iso_rho), pct(q.ke), vcell(v)});
   }
   if (isotherm) {
     c.id = "9b";
@@ -1197,7 +1389,8 @@ ClaimResult claim_hugoniot(Source& s, bool isotherm) {
     c.paper = "on the isotherm";
     c.criterion = "hugoniot/sweep.csv pressure_ratio ± SE at the measured volume_ratio vs the isotherm p(V) "
                   "(theory library, over V ± 2 SE) ±10%, every point with u_p/u* ≥ 0.3; the state is registered "
-                  "where T = 8% E_A, so this checks the closure, the density column shows where on the isotherm";
+                  "where T = 8% E_A, so this checks the closure, the density column shows where on the isotherm; a "
+                  "point that never cools to 8% E_A (not_relaxed) is judged at the end of its run";
   } else {
     c.id = "9a";
     c.claim = "Below the transition (u_p/u* ≤ 0.2) the end state follows the elastic Hugoniot (ε = 0.95)";
@@ -1209,7 +1402,13 @@ ClaimResult claim_hugoniot(Source& s, bool isotherm) {
     c.ours = std::to_string(used) + (used == 1 ? " point" : " points") + " (p2/p1 and both curves at the measured V in Details)";
   if (!pts.empty() && parts.empty()) m.add("hugoniot sweep points in this u_p/u* range");
   finish(c, parts, m);
-  if (c.verdict == Verdict::kDisagree) c.note = "off the " + std::string(isotherm ? "isotherm" : "elastic Hugoniot") + ": " + join(bad, "; ");
+  if (c.verdict == Verdict::kDisagree) {
+    c.note = "off the " + std::string(isotherm ? "isotherm" : "elastic Hugoniot") + ": " + join(bad, "; ");
+  }
+  if (!unrel.empty())
+    c.note += std::string(c.note.empty() ? "" : "; ") + "not relaxed: the piston-face gas never cools to 8% E_A before "
+              "the run ends at u_p/u* = " + join(unrel, ", ") + " (T/E_A at the end), so the paper's registration "
+              "point is not reached and those states are judged as they stand";
   return c;
 }
 
@@ -1393,11 +1592,13 @@ Report build_report(const fs::path& root, const std::string& root_label) {
   r.claims.push_back(claim_speed(s, 2));
   r.claims.push_back(claim_pullback(s, false));
   r.claims.push_back(claim_pullback(s, true));
+  r.claims.push_back(claim_stall(s));
   r.claims.push_back(claim_headline_time(s, false));
   r.claims.push_back(claim_headline_time(s, true));
   r.claims.push_back(claim_unstable(s));
-  r.claims.push_back(claim_fingers(s, true));
-  r.claims.push_back(claim_fingers(s, false));
+  r.claims.push_back(claim_fingers(s));
+  r.claims.push_back(claim_ratio_trend(s, false));
+  r.claims.push_back(claim_ratio_trend(s, true));
   r.claims.push_back(claim_wavelength_vs_zone(s));
   r.claims.push_back(claim_tau(s));
   r.claims.push_back(claim_hugoniot(s, false));
@@ -1431,6 +1632,43 @@ std::string report_markdown(const Report& r) {
   o << "Generated by `hardshock report " << r.root_label << "` from the outputs of `paper/run_paper.sh` under `"
     << r.root_label << "`. The report is a function of those files only (no date): rerunning it on the same outputs "
     << "reproduces it byte for byte.\n\n";
+  {
+    // Ensemble sizes by family, and the mode they imply (the paper averages 50 realizations).
+    std::vector<std::pair<std::string, std::vector<std::string>>> fam;
+    auto family = [](const std::string& name) {
+      if (name.rfind("grid_r", 0) == 0) return std::string("grid_r*_eps*");
+      if (name.rfind("eq_ratio_", 0) == 0) return std::string("eq_ratio_*");
+      if (name.rfind("cooling/", 0) == 0) return std::string("cooling/*");
+      return name;
+    };
+    std::size_t lo = 0, hi = 0;
+    for (const auto& in : r.inputs) {
+      if (in.realizations == "-") continue;
+      const std::string f = family(in.name);
+      auto it = std::find_if(fam.begin(), fam.end(), [&](const auto& p) { return p.first == f; });
+      if (it == fam.end()) it = fam.insert(fam.end(), {f, {}});
+      if (std::find(it->second.begin(), it->second.end(), in.realizations) == it->second.end())
+        it->second.push_back(in.realizations);
+      for (const std::string& part : {in.realizations.substr(0, in.realizations.find("–")),
+                                      in.realizations.substr(in.realizations.find("–") == std::string::npos
+                                                                 ? 0 : in.realizations.find("–") + std::string("–").size())}) {
+        const auto v = static_cast<std::size_t>(std::strtoul(part.c_str(), nullptr, 10));
+        if (v == 0) continue;
+        lo = lo == 0 ? v : std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+    }
+    std::vector<std::string> parts;
+    for (const auto& [f, rs] : fam) parts.push_back(f + " " + join(rs, "/"));
+    if (hi > 0 && hi < 50)
+      o << "**Quick mode** (`make paper`): ensembles of " << join(parts, ", ")
+        << " realizations, where the paper averages 50 (`make paper FULL=1`). The physics is the paper's (N = 30,000, "
+           "the same parameters); the uncertainties are correspondingly larger, and single-realization values carry "
+           "no SE or only a within-run one (see rule 1).\n\n";
+    else if (hi > 0)
+      o << "Ensembles: " << join(parts, ", ") << " realizations" << (lo >= 50 ? " (the paper's 50: full mode)" : "")
+        << ".\n\n";
+  }
   o << "Claims: " << r.claims.size() << "; agree " << agree << ", disagree " << disagree << ", not measured " << missing
     << ".\n\n";
   o << "Units: lengths λ1 (initial mean free path), speeds u_rms1, times τ1 = λ1/u_rms1, temperatures T/T1, "
@@ -1459,7 +1697,8 @@ std::string report_markdown(const Report& r) {
     << "6. Events use the detectors of `hardshock analyze`: pull-back = a drop of the smoothed front distance by more "
        "than 3 noise σ and 2% of its maximum; unstable = late (last third) transverse excess variance > 4 SE; "
        "re-pressurization = a pressure rise along a particle path by more than 3 SE and 5% after its post-shock "
-       "minimum.\n"
+       "minimum; stall (4c) = the front's slowest speed relative to the piston over 1-τ1 windows, − 2 SE, below a "
+       "quarter of its late speed.\n"
     << "7. A claim over several runs agrees only if every measured run agrees (Details list each run). Missing "
        "inputs are named; a claim with nothing measured is \"not measured (missing: ...)\"; a partly measured claim "
        "is judged on what exists and its note says what is missing.\n\n";

@@ -103,8 +103,8 @@ TEST(Report, FixtureVerdicts) {
   const Report r = hardshock::analysis::build_report(fixture_root(), "fixture");
   const auto c = by_id(r);
   ASSERT_EQ(c.size(), r.claims.size()) << "claim ids are unique";
-  for (const char* id : {"1a", "1b", "2a", "2b", "2c", "2d", "3a", "3b", "3c", "4a", "4b", "5a", "5b", "6a", "6b", "6c",
-                         "7", "8", "9a", "9b", "10a", "10b"})
+  for (const char* id : {"1a", "1b", "2a", "2b", "2c", "2d", "3a", "3b", "3c", "4a", "4b", "4c", "5a", "5b", "6a", "6b",
+                         "6c", "6d", "7", "8", "9a", "9b", "10a", "10b"})
     ASSERT_TRUE(c.count(id)) << id;
 
   // Missing inputs: not measured, naming what is missing.
@@ -123,7 +123,9 @@ TEST(Report, FixtureVerdicts) {
   EXPECT_EQ(c.at("5a").verdict, Verdict::kAgree);  // t = 2.1
   EXPECT_EQ(c.at("5b").verdict, Verdict::kAgree);  // t = 2.9 +- 0.1
   EXPECT_EQ(c.at("6a").verdict, Verdict::kAgree);  // all judged runs unstable
-  EXPECT_EQ(c.at("6c").verdict, Verdict::kAgree);  // EV 0.06 vs 0.03 at u_p/u* = 2
+  EXPECT_EQ(c.at("6c").verdict, Verdict::kAgree);  // eps 0.95: EV 0.03 at u_p/u* = 2 vs 0.02 at 1.5
+  EXPECT_EQ(c.at("4c").verdict, Verdict::kAgree);  // a pull-back at 1.5 is a stall too
+  EXPECT_EQ(c.at("6d").verdict, Verdict::kNotMeasured);  // no grid fields.h5
   EXPECT_EQ(c.at("9a").verdict, Verdict::kAgree);  // on the elastic Hugoniot at V = 0.52
   EXPECT_EQ(c.at("10a").verdict, Verdict::kAgree);
 
@@ -131,8 +133,11 @@ TEST(Report, FixtureVerdicts) {
   EXPECT_EQ(c.at("4b").verdict, Verdict::kAgree);
   EXPECT_NE(c.at("4b").missing.find("grid_r2.5_eps0.95/analysis.json (malformed)"), std::string::npos) << c.at("4b").missing;
   EXPECT_NE(c.at("4b").missing.find("grid_r3.0_eps0.95/analysis.json"), std::string::npos);
+  // 9b: u_p/u* = 0.5 is on the isotherm; 1.0 never relaxed to 8% E_A (9%) and is judged as it
+  // stands (p2/p1 = 190 +- 4, inside the band of the isotherm over V +- 2 SE), the note says so.
   EXPECT_EQ(c.at("9b").verdict, Verdict::kAgree);
-  EXPECT_NE(c.at("9b").missing.find("not relaxed"), std::string::npos) << c.at("9b").missing;
+  EXPECT_NE(c.at("9b").note.find("not relaxed"), std::string::npos) << c.at("9b").note;
+  EXPECT_NE(c.at("9b").note.find("1 (9.00%)"), std::string::npos) << c.at("9b").note;
 
   // Disagreements, each with a note.
   EXPECT_EQ(c.at("2c").verdict, Verdict::kDisagree);  // grid_r2.0_eps0.80 at 15%
