@@ -62,10 +62,14 @@ done
 drain
 # Hugoniot (eps = 0.95) and D(u_p) (eps = 0.90): u_p/u* from 0.1 to 3 with u* = 10.
 UPS=1,2,3,5,10,15,20,25,30
-sweep() {
+sweep() {  # finished points are reused; an unchanged sweep.csv keeps its time (figures are kept)
+  local csv="$ROOT/$1/sweep.csv" prev="$ROOT/$1/.sweep.csv.prev"
   log "sweep $1"
+  if [ -f "$csv" ]; then cp -p "$csv" "$prev"; fi
   "$HS" sweep "paper/$1.toml" --vary piston.speed=$UPS --set run.realizations="$(real 1)" \
     --out "$ROOT/$1" --jobs "$2" >/dev/null
+  if [ -f "$prev" ] && cmp -s "$csv" "$prev"; then touch -r "$prev" "$csv"; fi
+  rm -f "$prev"
 }
 for sw in hugoniot velocity; do maybe_spawn sweep "$sw" "$(each)"; done
 drain
