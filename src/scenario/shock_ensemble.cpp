@@ -74,14 +74,19 @@ void save_state(io::h5::File& f, const ShockEnsemble& e) {
 
 }  // namespace
 
-/// The samples a shock speed is fitted over: the last third of those before the front comes
-/// within 2 lambda1 of the far wall (after that it reflects and the fit would mix two waves).
-/// Marks the later samples NaN in `lab`; returns the first sample of the fit.
+/// The samples a shock speed is fitted over: the last third of those taken before the front
+/// comes within 2 lambda1 of the far wall (after that it reflects and the fit would mix two
+/// waves). Samples never taken (a run halted early by run.stop_front_fraction) are NaN and do
+/// not count. Marks the later samples NaN in `lab`; returns the first sample of the fit.
 std::size_t fit_window(std::vector<double>& lab, double lx, bool& reached) {
   std::size_t valid = lab.size();
   for (std::size_t k = 0; k < lab.size(); ++k)
     if (std::isfinite(lab[k]) && lab[k] > lx - 2.0) { valid = k; break; }
   reached = valid < lab.size();
+  std::size_t taken = 0;  // one past the last finite sample
+  for (std::size_t k = lab.size(); k > 0; --k)
+    if (std::isfinite(lab[k - 1])) { taken = k; break; }
+  valid = std::min(valid, taken);
   for (std::size_t k = valid; k < lab.size(); ++k) lab[k] = kNaN;
   return 2 * valid / 3;
 }

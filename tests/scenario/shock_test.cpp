@@ -11,6 +11,7 @@
 #include "io/config.hpp"
 #include "io/hdf5.hpp"
 #include "scenario/shock.hpp"
+#include "scenario/shock_ensemble.hpp"
 #include "theory/shock.hpp"
 
 namespace hardshock {
@@ -136,3 +137,27 @@ TEST(ShockFront, InterpolatesTheHalfPistonSpeedCrossing) {
 
 }  // namespace
 }  // namespace hardshock
+
+TEST(ShockSpeedFit, WindowIsTheLastThirdOfTheSamplesTakenBeforeTheFarWall) {
+  const double nan = std::nan("");
+  const double lx = 100;
+  // A front at 20 t, sampled every 0.5: first beyond lx - 2 = 98 at sample 10 (x = 100).
+  std::vector<double> lab;
+  for (int k = 0; k < 15; ++k) lab.push_back(10.0 * k);
+  bool reached = false;
+  EXPECT_EQ(hardshock::fit_window(lab, lx, reached), 6u);  // 2/3 of the 10 samples before x > 98
+  EXPECT_TRUE(reached);
+  EXPECT_TRUE(std::isnan(lab[10]) && std::isnan(lab[14]));
+  EXPECT_EQ(lab[9], 90.0);
+  // A run halted early (run.stop_front_fraction): 12 of 30 planned samples taken, the rest NaN.
+  // The window is the last third of the 12 taken, not of the 30 planned.
+  std::vector<double> halted(30, nan);
+  for (int k = 0; k < 12; ++k) halted[k] = 5.0 * k;
+  EXPECT_EQ(hardshock::fit_window(halted, lx, reached), 8u);
+  EXPECT_FALSE(reached);
+  std::vector<double> t(30);
+  for (int k = 0; k < 30; ++k) t[k] = 0.5 * k;
+  double d = 0, de = 0;
+  hardshock::fit_line(t, halted, 8, d, de);
+  EXPECT_NEAR(d, 10.0, 1e-12);  // exact on a straight line
+}
