@@ -69,6 +69,9 @@ void Simulation::place_in_grid() {
   }
   resort();
   predict_all();
+  rebuilt_events_ = events_total_;
+  rebuilt_now_ = now_;
+  rebuilt_origin_ = origin_;
 }
 
 void Simulation::regrid_uniform() {
@@ -77,6 +80,7 @@ void Simulation::regrid_uniform() {
   const double occ =
       occupancy_ > 0 ? occupancy_ : CellGrid::auto_occupancy(0.25 * std::numbers::pi * n * sigma2_);
   grid_.build_uniform(g, n > 0 ? std::sqrt(occ / n) : box_.lx);
+  rebuilt_bin_ = 0.0;
   place_in_grid();
 }
 
@@ -92,6 +96,7 @@ void Simulation::regrid_profile(double bin) {
   std::vector<double> edges, sizes;
   CellGrid::choose_layout(g, counts, occupancy_, edges, sizes);
   grid_.build_slabs(g, edges, sizes);
+  rebuilt_bin_ = bin;
   place_in_grid();
 }
 

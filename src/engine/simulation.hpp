@@ -82,6 +82,7 @@ class CollisionObserver {
 };
 
 class Simulation;
+struct EngineState;  // engine/engine_state.hpp
 
 /// A scheduled "system" event: sampling, regridding, piston start, checkpoints.
 class SystemEvent {
@@ -139,6 +140,15 @@ class Simulation {
 
   double kinetic_energy() const;  ///< sum v^2 / 2 (unit mass)
   std::size_t bytes_per_disk() const;
+
+  /// Checkpoints (engine/engine_state.cpp). save_state() is allowed only at a canonical point:
+  /// right after a regrid_uniform() / regrid_profile(), before any event (a set_piston_speed()
+  /// in between is fine), because there the grid, the disk order within cells and the queue
+  /// are rebuilt from the disk state alone. load_state() puts a saved state into a Simulation
+  /// built with the same N, diameter, box, rule and occupancy, then repeats that rebuild: the
+  /// run continues bit for bit as the one that saved it.
+  EngineState save_state() const;
+  void load_state(const EngineState& s);
 
   /// Inelastic collapse guard: stop if a single disk takes part in more than this many
   /// collisions within one mean event interval (0 = off).
@@ -227,6 +237,11 @@ class Simulation {
   double origin_ = 0.0;  // absolute time of engine clock zero
   std::uint64_t next_resort_ = 0;  // events_total_ at the next spatial re-sort
   std::uint64_t events_total_ = 0; // events since construction (not reset with the counters)
+  // The last grid rebuild, for save_state: regrid_profile's bin (0: uniform), and the event
+  // count and clock then.
+  double rebuilt_bin_ = 0.0;
+  std::uint64_t rebuilt_events_ = ~std::uint64_t{0};
+  double rebuilt_now_ = 0.0, rebuilt_origin_ = 0.0;
 };
 
 }  // namespace hardshock
