@@ -5,17 +5,21 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <iostream>
+#include <iterator>
+#include <map>
+#include <optional>
+#include <sstream>
 #include <thread>
 
 #include "io/atomic_file.hpp"
-#include "parallel/mpi.hpp"
 #include "io/config.hpp"
+#include "parallel/mpi.hpp"
+#include "scenario/checkpoint.hpp"
 #include "scenario/cooling.hpp"
 #include "scenario/equilibrium.hpp"
-#include "scenario/shock.hpp"
 #include "scenario/setup.hpp"
+#include "scenario/shock.hpp"
 
 namespace hardshock {
 
@@ -33,16 +37,46 @@ options:
   --jobs J          run realizations on J threads (default 1; output is the same for any J)
   --realizations-range A:B   run only realizations A..B-1 (for job arrays; merge later)
   --skip-if-done    do nothing if DIR already holds a finished run of the same resolved config
+  --resume DIR      continue the stopped or killed run in DIR from its checkpoint (with the
+                    config and options it was started with; --jobs may change, and
+                    --set run.checkpoint_interval=S the checkpoint cadence)
   -h, --help        this text
 
+Checkpoints: with run.checkpoint_interval = S > 0 the run keeps DIR/checkpoint/ (finished
+realizations, and every S wall seconds those in progress), removed when the run completes;
+SIGINT or SIGTERM then stop the run cleanly after saving (exit 128 + signal: 130, 143).
+
 Units: lengths lambda1 (initial mean free path), speeds u_rms1, times tau1 = lambda1/u_rms1.
-Exit codes: 0 success, 1 the run failed (e.g. the overlap audit), 2 bad input.
+Exit codes: 0 success, 1 the run failed (e.g. the overlap audit), 2 bad input, 130 / 143
+stopped by SIGINT / SIGTERM with a checkpoint (continue with --resume DIR).
 )";
 
 namespace {
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// The resolved config, key by key (dotted name -> TOML literal).
+std::map<std::string, std::string> flat(const Config& c) {
+  std::map<std::string, std::string> m;
+  std::istringstream in(c.to_toml(false));
+  std::string line, table;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (line.front() == '[') {
+      table = line.substr(1, line.size() - 2);
+      continue;
+    }
+    const auto eq = line.find(" = ");
+    m[(table.empty() ? "" : table + ".") + line.substr(0, eq)] = line.substr(eq + 3);
+  }
+  return m;
+}
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
 
 unsigned parse_jobs(const std::string& v) {
   try {
@@ -54,10 +88,17 @@ unsigned parse_jobs(const std::string& v) {
     throw UsageError("option --jobs = " + v + " is out of range: allowed an integer in [1, 1024]");
   }
 }
+int execute(const Config& cfg, RunOptions opt, const std::string& out_dir,
+            double checkpoint_interval, std::ostream& out, std::ostream& err);
+int resume_command(const std::string& resume, const std::string& config_path,
+                   const std::vector<std::string>& sets, const std::string& out_dir,
+                   const std::string& range, bool skip_if_done, RunOptions opt, std::ostream& out,
+                   std::ostream& err);
 }  // namespace
 
 int run_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  std::string config_path, out_dir, range;
+  namespace fs = std::filesystem;
+  std::string config_path, out_dir, range, resume;
   std::vector<std::string> sets;
   RunOptions opt;
   bool skip_if_done = false;
@@ -85,6 +126,8 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
         opt.jobs = parse_jobs(value("--jobs"));
       } else if (a == "--realizations-range") {
         range = value("--realizations-range");
+      } else if (a == "--resume") {
+        resume = value("--resume");
       } else if (!a.empty() && a[0] == '-') {
         throw UsageError("option " + a + " is unknown (see hardshock run --help)");
       } else if (config_path.empty()) {
@@ -93,6 +136,8 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
         throw UsageError("argument '" + a + "' is unexpected: one CONFIG file at most");
       }
     }
+    if (!resume.empty())
+      return resume_command(resume, config_path, sets, out_dir, range, skip_if_done, opt, out, err);
     Config cfg = Config::load(config_path);
     for (const auto& s : sets) cfg.set(s);
     cfg.validate();
@@ -122,44 +167,35 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
     if (out_dir.empty()) out_dir = "runs/" + scenario;
 
     if (skip_if_done) {
-      namespace fs = std::filesystem;
       const fs::path cfg_path = fs::path(out_dir) / "config.toml";
       if (fs::exists(fs::path(out_dir) / "summary.json") && fs::exists(cfg_path)) {
-        std::ifstream in(cfg_path);
-        const std::string previous((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        if (previous == cfg.to_toml(false)) {
+        if (read_text(cfg_path) == cfg.to_toml(false)) {
           err << "hardshock: " << out_dir << " already holds this run; skipped\n";
           return 0;
         }
       }
     }
-    io::OutputDir dir(out_dir);
-    nlohmann::json summary;
-    if (scenario == "equilibrium") {
-      summary = run_equilibrium(cfg, opt);
-    } else if (scenario == "shock") {
-      summary = run_shock(cfg, opt, dir);
-    } else {
-      summary = run_cooling(cfg, opt, dir);
+    // A fresh run never mixes with the checkpoint of another one.
+    const fs::path ckdir = Checkpoint::dir_of(out_dir);
+    if (fs::exists(ckdir))
+      throw UsageError("option --out = " + out_dir +
+                       " holds the checkpoint of an unfinished run (" + ckdir.string() +
+                       "): allowed --resume " + out_dir + ", or delete " + ckdir.string() +
+                       " to start over");
+    const double interval = cfg.real("run.checkpoint_interval");
+    if (interval > 0) {
+      parallel::barrier();  // every rank has looked for a checkpoint before rank 0 makes one
+      if (parallel::rank() == 0) {
+        fs::create_directories(ckdir);
+        io::write_text_atomic(ckdir / "config.toml", cfg.to_toml(false));
+        const nlohmann::json run = {{"first_realization", opt.first_realization},
+                                    {"end_realization", opt.end_realization},
+                                    {"check", opt.check}};
+        io::write_text_atomic(ckdir / "run.json", run.dump(2) + "\n");
+      }
+      parallel::barrier();
     }
-    if (opt.progress) std::cerr << "\n";
-    if (parallel::rank() != 0) {  // rank 0 writes the outputs
-      dir.keep();
-      return 0;
-    }
-    summary["seed"] = cfg.integer("run.seed");
-    summary["realizations_range"] = {opt.first_realization, opt.end_realization};
-    io::write_text_atomic(dir.file("config.toml"), cfg.to_toml(false));
-    io::write_text_atomic(dir.file("summary.json"), summary.dump(2) + "\n");
-    const double problems = summary.value("overlap_problems", 0.0);
-    if (problems > 0) {
-      err << "hardshock: the overlap audit found " << problems << " problems (see " << out_dir << "/summary.json)\n";
-      dir.keep();
-      return 1;
-    }
-    dir.keep();
-    out << summary.dump(2) << "\n";
-    return 0;
+    return execute(cfg, opt, out_dir, interval, out, err);
   } catch (const ConfigError& e) {
     err << "hardshock: " << e.what() << "\n";
     return 2;
@@ -168,5 +204,124 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
     return 2;
   }
 }
+
+namespace {
+
+int execute(const Config& cfg, RunOptions opt, const std::string& out_dir,
+            double checkpoint_interval, std::ostream& out, std::ostream& err) {
+  namespace fs = std::filesystem;
+  const std::string& scenario = cfg.string("scenario");
+  const fs::path ckdir = Checkpoint::dir_of(out_dir);
+  std::optional<Checkpoint> ck;
+  if (checkpoint_interval > 0) {
+    ck.emplace(ckdir, checkpoint_interval, scenario,
+               Checkpoint::run_identity(read_text(ckdir / "config.toml")));
+    opt.checkpoint = &*ck;
+    install_stop_handlers();
+  }
+  io::OutputDir dir(out_dir);
+  nlohmann::json summary;
+  try {
+    if (scenario == "equilibrium") {
+      summary = run_equilibrium(cfg, opt);
+    } else if (scenario == "shock") {
+      summary = run_shock(cfg, opt, dir);
+    } else {
+      summary = run_cooling(cfg, opt, dir);
+    }
+  } catch (const StopRequested& e) {
+    if (opt.progress) std::cerr << "\n";
+    if (parallel::rank() == 0)
+      err << "hardshock: stopped by signal " << e.signal << "; the checkpoint is in "
+          << ckdir.string() << ": continue with hardshock run --resume " << out_dir << "\n";
+    return 128 + e.signal;
+  }
+  if (opt.progress) std::cerr << "\n";
+  if (parallel::rank() != 0) {  // rank 0 writes the outputs
+    dir.keep();
+    return 0;
+  }
+  nlohmann::json s = std::move(summary);
+  s["seed"] = cfg.integer("run.seed");
+  s["realizations_range"] = {opt.first_realization, opt.end_realization};
+  io::write_text_atomic(dir.file("config.toml"), cfg.to_toml(false));
+  io::write_text_atomic(dir.file("summary.json"), s.dump(2) + "\n");
+  dir.keep();
+  if (ck) fs::remove_all(ckdir);  // the run is complete: nothing left to resume
+  const double problems = s.value("overlap_problems", 0.0);
+  if (problems > 0) {
+    err << "hardshock: the overlap audit found " << problems << " problems (see " << out_dir
+        << "/summary.json)\n";
+    return 1;
+  }
+  out << s.dump(2) << "\n";
+  return 0;
+}
+
+int resume_command(const std::string& resume, const std::string& config_path,
+                   const std::vector<std::string>& sets, const std::string& out_dir,
+                   const std::string& range, bool skip_if_done, RunOptions opt, std::ostream& out,
+                   std::ostream& err) {
+  namespace fs = std::filesystem;
+  // The CONFIG file and --set must parse whatever else is wrong (their errors come first).
+  Config given = Config::load(config_path);
+  for (const auto& s : sets) given.set(s);
+  const char* const kKeeps =
+      " is not allowed with --resume: the run keeps the options it was started with";
+  if (!range.empty()) throw UsageError(std::string("option --realizations-range") + kKeeps);
+  if (skip_if_done) throw UsageError(std::string("option --skip-if-done") + kKeeps);
+  if (opt.check) throw UsageError(std::string("option --check") + kKeeps);
+  if (!fs::is_directory(resume))
+    throw UsageError("option --resume = " + resume +
+                     " is not a directory: allowed the output directory of a checkpointed run");
+  if (!out_dir.empty() && fs::weakly_canonical(out_dir) != fs::weakly_canonical(resume))
+    throw UsageError("option --out = " + out_dir + " is not allowed with --resume = " + resume +
+                     ": the outputs go to the resumed directory");
+  const fs::path ckdir = Checkpoint::dir_of(resume);
+  if (!fs::exists(ckdir / "config.toml") || !fs::exists(ckdir / "run.json")) {
+    if (fs::exists(fs::path(resume) / "summary.json"))
+      throw UsageError("option --resume = " + resume +
+                       ": that run has finished (summary.json, no checkpoint): nothing to resume");
+    throw UsageError(
+        "option --resume = " + resume + " holds no checkpoint (" +
+        (ckdir / "config.toml").string() +
+        "): allowed the directory of an unfinished run started with run.checkpoint_interval > 0");
+  }
+  const Config cfg = Config::load((ckdir / "config.toml").string());
+  cfg.validate();
+  nlohmann::json run;
+  try {
+    run = nlohmann::json::parse(read_text(ckdir / "run.json"));
+    opt.first_realization = run.at("first_realization").get<std::int64_t>();
+    opt.end_realization = run.at("end_realization").get<std::int64_t>();
+    opt.check = run.at("check").get<bool>();
+  } catch (const nlohmann::json::exception&) {
+    throw UsageError("option --resume = " + resume + ": " + (ckdir / "run.json").string() +
+                     " is damaged");
+  }
+  double interval = cfg.real("run.checkpoint_interval");
+  if (!config_path.empty() || !sets.empty()) {
+    // Only the checkpoint cadence may change: anything else would not continue the same run.
+    Config want = config_path.empty() ? cfg : std::move(given);
+    if (config_path.empty())
+      for (const auto& s : sets) want.set(s);  // (no validate: all but the cadence must equal cfg)
+    const auto have = flat(cfg);
+    for (const auto& [key, value] : flat(want)) {
+      if (key == "run.checkpoint_interval" || have.at(key) == value) continue;
+      throw ConfigError("config key '" + key + "' = " + value + " differs from the resumed run's " +
+                        have.at(key) +
+                        ": allowed with --resume only a change of run.checkpoint_interval");
+    }
+    interval = want.real("run.checkpoint_interval");
+    if (!(interval > 0))
+      throw ConfigError(
+          "config key 'run.checkpoint_interval' = " + flat(want).at("run.checkpoint_interval") +
+          " is out of range with --resume: allowed (0, 1e+09]");
+  }
+  opt.progress = isatty(STDERR_FILENO) != 0 && parallel::rank() == 0;
+  return execute(cfg, opt, resume, interval, out, err);
+}
+
+}  // namespace
 
 }  // namespace hardshock

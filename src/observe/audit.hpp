@@ -17,6 +17,10 @@ class OverlapAudit : public SystemEvent {
   }
   std::size_t problems() const { return problems_; }
   std::size_t audits() const { return audits_; }
+  template <class Ar>
+  void serialize(Ar& ar) {  // checkpoints (io/archive.hpp)
+    ar(next_, problems_, audits_);
+  }
 
  private:
   bool enabled_;

@@ -19,6 +19,10 @@ struct CoolingRecord {
   std::vector<double> temperature_coarse;  ///< sum_c sum_i |u_i - <u>_c|^2 / (2 sum_c (m_c - 1))
   std::vector<double> collisions;          ///< disk–disk collisions since the start of cooling
   std::vector<double> energy_dissipated;   ///< since the start of cooling (u_rms1^2, unit mass)
+  template <class Ar>
+  void serialize(Ar& ar) {  // checkpoints (io/archive.hpp)
+    ar(time, temperature, temperature_coarse, collisions, energy_dissipated);
+  }
 };
 
 class CoolingSampler : public SystemEvent {

@@ -33,6 +33,11 @@ struct StripRecord {
   std::vector<double> count, sum_vx, sum_vy, sum_v2;           // piston frame
   std::vector<double> lab_count, lab_sum_vx, lab_sum_vy, lab_sum_v2;  // lab frame
   std::vector<double> activated, dissipated;  ///< per interval ending at the sample, piston frame
+  template <class Ar>
+  void serialize(Ar& ar) {  // checkpoints (io/archive.hpp)
+    ar(samples, strips, taken, time, piston_position, count, sum_vx, sum_vy, sum_v2);
+    ar(lab_count, lab_sum_vx, lab_sum_vy, lab_sum_v2, activated, dissipated);
+  }
 };
 
 class StripSampler : public SystemEvent, public CollisionObserver {
@@ -45,6 +50,11 @@ class StripSampler : public SystemEvent, public CollisionObserver {
   void on_pair(const PairImpact& impact) override;
   const StripRecord& record() const { return rec_; }
   StripRecord take() { return std::move(rec_); }
+  /// Checkpoints: the progress and sums (the geometry comes from the constructor).
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(next_, piston_x_, piston_u_, piston_t_, rec_);
+  }
 
  private:
   double t0_, dt_, width_, lx_;

@@ -23,6 +23,10 @@ struct TransverseRecord {
   std::vector<double> zone_width;           ///< [sample] piston-to-front distance (lambda1)
   std::vector<double> spectrum;             ///< [sample][mode], modes k = 1..ny/2
   std::size_t modes = 0;
+  template <class Ar>
+  void serialize(Ar& ar) {  // checkpoints (io/archive.hpp)
+    ar(excess_variance, dominant_wavelength, zone_width, spectrum, modes);
+  }
 };
 
 class TransverseSampler : public SystemEvent {
@@ -33,6 +37,11 @@ class TransverseSampler : public SystemEvent {
   double next_time() const override;
   void execute(Simulation& sim) override;
   TransverseRecord take() { return std::move(rec_); }
+  /// Checkpoints: the progress and record (the rest is the constructor's, or scratch).
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(next_, rec_);
+  }
 
  private:
   double t0_, dt_, w_, ly_, up_, min_count_, eta_per_disk_;

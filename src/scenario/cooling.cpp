@@ -16,6 +16,7 @@
 #include "observe/cooling_sampler.hpp"
 #include "observe/progress.hpp"
 #include "physics/initial_state.hpp"
+#include "scenario/checkpoint.hpp"
 #include "scenario/ensemble.hpp"
 #include "scenario/summary_stats.hpp"
 #include "theory/activation.hpp"
@@ -116,6 +117,10 @@ struct CoolingRun {
   Scalars scalars;
   std::string error;  // collapse message, empty if the realization ran through
   bool skipped = false;
+  template <class Ar>
+  void serialize(Ar& ar) {  // checkpoints (io/archive.hpp); skipped runs are never saved
+    ar(rec, local_time, scalars, error);
+  }
 };
 
 // Optional keys (the lead may add them to the schema); defaults otherwise.
@@ -169,11 +174,25 @@ nlohmann::json run_cooling(const Config& cfg, const RunOptions& opt, io::OutputD
   // reported collapse is the lowest-numbered one whatever the thread count.
   std::atomic<std::int64_t> first_failed{std::numeric_limits<std::int64_t>::max()};
 
+  Checkpoint* const ck = opt.checkpoint;
+  auto failed = [&](std::int64_t k) {
+    std::int64_t cur = first_failed.load();
+    while (k < cur && !first_failed.compare_exchange_weak(cur, k)) {
+    }
+  };
   auto one = [&](std::int64_t k) {
     CoolingRun r;
     if (k > first_failed.load()) {
       r.skipped = true;
       return r;
+    }
+    // Checkpoints at realization granularity (no canonical points inside): kept, not redone.
+    if (ck) {
+      if (auto done = ck->load_done<CoolingRun>(k)) {
+        if (!done->error.empty()) failed(k);
+        return std::move(*done);
+      }
+      throw_if_stopped();
     }
     const auto seed = realization_seed(static_cast<std::uint64_t>(cfg.integer("run.seed")), static_cast<std::uint64_t>(k));
     const auto start = std::chrono::steady_clock::now();
@@ -188,7 +207,8 @@ nlohmann::json run_cooling(const Config& cfg, const RunOptions& opt, io::OutputD
       OverlapAudit audit(opt.check, std::min(dt, t_th), dt);
       ProgressLine progress(show && t_th > 0, 0.0, std::max(t_th, 1e-9), std::min(dt, 0.01 * std::max(t_th, 1e-9)),
                             "cooling (thermalize)");
-      SystemEvent* sys[] = {&audit, &progress};
+      StopPoll stop_poll(ck != nullptr, std::min(dt, t_th), dt);
+      SystemEvent* sys[] = {&audit, &progress, &stop_poll};
       th.run_until(t_th, sys);
       problems += audit.problems();
       disks = th.disks();  // synchronised to t_th by run_until
@@ -219,7 +239,8 @@ nlohmann::json run_cooling(const Config& cfg, const RunOptions& opt, io::OutputD
     sampler.set_guard(&guard, kT1);
     OverlapAudit audit(opt.check, dt, dt);
     ProgressLine progress(show, 0.0, dur, std::min(dt, 0.01 * dur), "cooling");
-    SystemEvent* sys[] = {&sampler, &audit, &progress};
+    StopPoll stop_poll(ck != nullptr, dt, dt);
+    SystemEvent* sys[] = {&sampler, &audit, &progress, &stop_poll};
     const auto cool_start = std::chrono::steady_clock::now();
     try {
       sim.run_until(times.back(), sys);
@@ -227,8 +248,8 @@ nlohmann::json run_cooling(const Config& cfg, const RunOptions& opt, io::OutputD
     } catch (const InelasticCollapseError& e) {
       // `sim` is mid-event and is dropped with this scope; nothing else refers to it.
       r.error = e.what();
-      std::int64_t cur = first_failed.load();
-      while (k < cur && !first_failed.compare_exchange_weak(cur, k)) {}
+      failed(k);
+      if (ck) ck->save_done(k, r);
       return r;
     }
     if (opt.check) audit.execute(sim);
@@ -265,6 +286,7 @@ nlohmann::json run_cooling(const Config& cfg, const RunOptions& opt, io::OutputD
     sc["overlap_problems"] = static_cast<double>(problems);
     sc["handoff_overlap_problems"] = static_cast<double>(handoff_problems);
     sc["collapse_guard_max_burst"] = static_cast<double>(guard.max_burst_seen());
+    if (ck) ck->save_done(k, r);
     return r;
   };
 

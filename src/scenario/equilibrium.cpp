@@ -7,9 +7,10 @@
 
 #include "engine/rng.hpp"
 #include "observe/audit.hpp"
-#include "parallel/mpi.hpp"
 #include "observe/equilibrium_sampler.hpp"
 #include "observe/progress.hpp"
+#include "parallel/mpi.hpp"
+#include "scenario/checkpoint.hpp"
 #include "scenario/ensemble.hpp"
 #include "scenario/summary_stats.hpp"
 
@@ -29,15 +30,17 @@ Scalars one_realization(const Config& cfg, const RunOptions& opt, std::int64_t k
   const auto start = std::chrono::steady_clock::now();
   OverlapAudit audit(opt.check, dt, dt);
   ProgressLine progress(opt.progress && k == opt.first_realization, 0.0, t_th + dur, std::min(dt, 0.01 * (t_th + dur)), "equilibrium");
+  // No canonical points here: a stop abandons the realization, which a resume starts over.
+  StopPoll stop_poll(opt.checkpoint != nullptr, dt, dt);
   {
-    SystemEvent* sys[] = {&audit, &progress};
+    SystemEvent* sys[] = {&audit, &progress, &stop_poll};
     sim->run_until(t_th, sys);
   }
   sim->reset_counters();
   const double e0 = sim->kinetic_energy();
   const auto measure_start = std::chrono::steady_clock::now();
   EquilibriumSampler sampler(t_th, dt);
-  SystemEvent* sys[] = {&sampler, &audit, &progress};
+  SystemEvent* sys[] = {&sampler, &audit, &progress, &stop_poll};
   sim->run_until(t_th + dur, sys);
   const double measure_wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - measure_start).count();
@@ -79,7 +82,17 @@ nlohmann::json run_equilibrium(const Config& cfg, const RunOptions& opt) {
   // MPI: a contiguous block of realizations per rank, gathered on rank 0 in rank (= index) order.
   long long a = opt.first_realization, b = end;
   parallel::my_block(opt.first_realization, end, a, b);
-  const auto mine = run_ensemble<Scalars>(a, b, opt.jobs, [&](std::int64_t k) { return one_realization(cfg, opt, k); });
+  const auto mine = run_ensemble<Scalars>(a, b, opt.jobs, [&](std::int64_t k) {
+    // Checkpoints at realization granularity: finished realizations are kept, not redone.
+    Checkpoint* const ck = opt.checkpoint;
+    if (ck) {
+      if (auto done = ck->load_done<Scalars>(k)) return *done;
+      throw_if_stopped();
+    }
+    Scalars s = one_realization(cfg, opt, k);
+    if (ck) ck->save_done(k, s);
+    return s;
+  });
   std::vector<Scalars> runs;
   for (const std::string& part : parallel::gather(nlohmann::json(mine).dump())) {
     const auto v = nlohmann::json::parse(part).get<std::vector<Scalars>>();

@@ -9,6 +9,8 @@
 
 namespace hardshock {
 
+class Checkpoint;  // scenario/checkpoint.hpp
+
 SystemGeometry geometry_from(const Config& cfg);
 CollisionRule rule_from(const Config& cfg);
 Boundaries boundaries_from(const Config& cfg, const SystemGeometry& g);
@@ -21,6 +23,7 @@ struct RunOptions {
   unsigned jobs = 1;       ///< threads for the ensemble
   bool progress = false;   ///< progress line on stderr
   std::int64_t first_realization = 0, end_realization = -1;  ///< range; -1 = all
+  Checkpoint* checkpoint = nullptr;  ///< save and resume realizations there (null: never)
 };
 
 }  // namespace hardshock

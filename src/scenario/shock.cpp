@@ -2,23 +2,27 @@
 
 #include <algorithm>
 #include <chrono>
-#include <functional>
 #include <cmath>
+#include <filesystem>
+#include <functional>
 #include <limits>
 #include <map>
 #include <mutex>
+#include <optional>
 
+#include "engine/engine_state.hpp"
 #include "engine/rng.hpp"
+#include "io/archive.hpp"
 #include "io/h5md.hpp"
 #include "io/hdf5.hpp"
 #include "observe/audit.hpp"
 #include "observe/progress.hpp"
 #include "observe/strip_sampler.hpp"
 #include "observe/transverse_sampler.hpp"
-#include "scenario/ensemble.hpp"
 #include "parallel/mpi.hpp"
+#include "scenario/checkpoint.hpp"
+#include "scenario/ensemble.hpp"
 #include "scenario/shock_ensemble.hpp"
-#include <filesystem>
 #include "scenario/summary_stats.hpp"
 
 namespace hardshock {
@@ -34,6 +38,10 @@ class AtTimes : public SystemEvent {
       : times_(std::move(times)), f_(std::move(f)) {}
   double next_time() const override { return k_ < times_.size() ? times_[k_] : Simulation::kNever; }
   void execute(Simulation& sim) override { f_(sim, k_++); }
+  template <class Ar>
+  void serialize(Ar& ar) {  // checkpoints: how far along the times it is
+    ar(k_);
+  }
 
  private:
   std::vector<double> times_;
@@ -120,31 +128,39 @@ nlohmann::json run_shock_local(const Config& cfg, const RunOptions& opt, io::Out
   const std::int64_t first = opt.first_realization;
   const std::int64_t end = opt.end_realization < 0 ? cfg.integer("run.realizations") : opt.end_realization;
 
+  const double bin = std::max(4 * g.diameter, 0.5);  // density profile bins of the regrids
+  Checkpoint* const ck = opt.checkpoint;
+
   auto one = [&](std::int64_t k) {
+    if (ck) {
+      if (auto done = ck->load_done<ShockRealization>(k)) return std::move(*done);
+      throw_if_stopped();
+    }
     ShockRealization r;
     r.index = k;
     const auto seed = realization_seed(static_cast<std::uint64_t>(cfg.integer("run.seed")), static_cast<std::uint64_t>(k));
-    const auto start = std::chrono::steady_clock::now();
+    auto start = std::chrono::steady_clock::now();
     auto sim = make_simulation(cfg, seed);
     OverlapAudit audit(opt.check, dt, dt);
-    ProgressLine progress(opt.progress && k == first, 0.0, t_th + duration, std::min(dt, 0.01 * (t_th + duration)), "shock");
-    {
-      SystemEvent* sys[] = {&audit, &progress};
-      sim->run_until(t_th, sys);
-    }
-    sim->reset_counters();
-    const double e0 = sim->kinetic_energy();
-    sim->set_piston_speed(up);
-    if (regrid > 0) sim->regrid_profile(std::max(4 * g.diameter, 0.5));
+    ProgressLine progress(opt.progress && k == first, 0.0, t_th + duration,
+                          std::min(dt, 0.01 * (t_th + duration)), "shock");
     StripSampler strips(t_th, dt, samples, w, g.lx);
-    sim->set_observer(&strips);
-    AtTimes regridder(regrid > 0 ? evenly(t_th + regrid, regrid, static_cast<std::size_t>(duration / regrid)) : std::vector<double>{},
-                      [&](Simulation& s, std::size_t) { s.regrid_profile(std::max(4 * g.diameter, 0.5)); });
+    // Checkpoints are taken at canonical points (scenario/checkpoint.hpp): the regrids.
+    std::function<void(Simulation&)> at_canonical = [](Simulation&) {};
+    AtTimes regridder(
+        regrid > 0 ? evenly(t_th + regrid, regrid, static_cast<std::size_t>(duration / regrid))
+                   : std::vector<double>{},
+        [&](Simulation& s, std::size_t) {
+          s.regrid_profile(bin);
+          at_canonical(s);
+        });
     const bool keep = k < snap_real;  // the first realizations of the whole ensemble
     std::vector<double> snap_t, grid_t;
     if (keep) {
-      for (double t : cfg.reals("sampling.snapshot_times")) if (t <= duration) snap_t.push_back(t_th + t);
-      for (double t : cfg.reals("sampling.grid_times")) if (t <= duration) grid_t.push_back(t_th + t);
+      for (double t : cfg.reals("sampling.snapshot_times"))
+        if (t <= duration) snap_t.push_back(t_th + t);
+      for (double t : cfg.reals("sampling.grid_times"))
+        if (t <= duration) grid_t.push_back(t_th + t);
     }
     AtTimes snapper(snap_t, [&](Simulation& s, std::size_t) {
       ShockFrame f{s.time() - t_th, s.piston_position(), {}, {}, {}, {}};
@@ -173,18 +189,68 @@ nlohmann::json run_shock_local(const Config& cfg, const RunOptions& opt, io::Out
     const double cell_h = g.ly / std::max(2.0, std::floor(g.ly / gcell));
     TransverseSampler transverse(t_th, dt, samples, w, gcell, g.lx, g.ly, up, min_count,
                                  g.packing_fraction / (g.number_density * w * cell_h));
-    SystemEvent* sys[] = {&strips, &transverse, &regridder, &snapper, &gridder, &audit, &progress};
+    double e0 = 0.0;
+    std::size_t chunk = 0;  // the sample the stop_fraction loop is running up to
+    // The realization's state beyond the engine, in one visitor for saving and loading.
+    auto state = [&](auto& ar) {
+      double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      ar(e0, chunk, wall, audit, strips, transverse, regridder, snapper, gridder, r.frames,
+         r.grids);
+      if constexpr (std::decay_t<decltype(ar)>::loading)
+        start = std::chrono::steady_clock::now() -
+                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                    std::chrono::duration<double>(wall));
+    };
+    CheckpointCadence cadence;
+    if (ck && regrid > 0)
+      at_canonical = [&](Simulation& s) {
+        if (!cadence.due(*ck)) return;
+        io::OutArchive ar;
+        ar(s.save_state());
+        state(ar);
+        ck->save_partial(k, ar);
+        cadence.saved();
+        throw_if_stopped();
+      };
+    // Thermalization (and a piston phase without regrids) has no canonical points: it can only
+    // stop, and a resume starts the realization over.
+    StopPoll stop_poll(ck != nullptr, dt, dt);
+    std::optional<io::InArchive> resumed;
+    if (ck) resumed = ck->load_partial(k);
+    if (resumed) {
+      EngineState es;
+      (*resumed)(es);
+      sim->load_state(es);
+      state(*resumed);
+      resumed->expect_end();
+    } else {
+      {
+        SystemEvent* sys[] = {&audit, &progress, &stop_poll};
+        sim->run_until(t_th, sys);
+      }
+      sim->reset_counters();
+      e0 = sim->kinetic_energy();
+      sim->set_piston_speed(up);
+      if (regrid > 0) {
+        sim->regrid_profile(bin);
+        at_canonical(*sim);
+      }
+    }
+    sim->set_observer(&strips);
+    std::vector<SystemEvent*> sys = {&strips,  &transverse, &regridder, &snapper,
+                                     &gridder, &audit,      &progress};
+    if (regrid <= 0) sys.push_back(&stop_poll);
     std::size_t taken = samples;
     if (stop_fraction > 0) {
       // Halt once the front (lab frame) passes stop_fraction of the box: sample by sample.
       std::vector<double> u, cnt;
-      for (std::size_t k = 0; k < samples; ++k) {
-        sim->run_until(t_th + static_cast<double>(k) * dt + 1e-9 * dt, sys);
-        strip_values(strips.record(), k, ref, w, true, kU, u);
-        strip_values(strips.record(), k, ref, w, true, kCount, cnt);
+      for (; chunk < samples; ++chunk) {
+        sim->run_until(t_th + static_cast<double>(chunk) * dt + 1e-9 * dt, sys);
+        strip_values(strips.record(), chunk, ref, w, true, kU, u);
+        strip_values(strips.record(), chunk, ref, w, true, kCount, cnt);
         const double front = shock_front(u, cnt, up, w, min_count);
         if (std::isfinite(front) && front + sim->piston_position() > stop_fraction * g.lx) {
-          taken = k + 1;
+          taken = chunk + 1;
           break;
         }
       }
@@ -210,7 +276,8 @@ nlohmann::json run_shock_local(const Config& cfg, const RunOptions& opt, io::Out
       strip_values(r.strips, s, ref, w, true, kT, T);
       r.front.push_back(shock_front(u, cnt, up, w, min_count));
       double peak = kNaN;
-      for (double v : T) if (std::isfinite(v) && !(v <= peak)) peak = v;
+      for (double v : T)
+        if (std::isfinite(v) && !(v <= peak)) peak = v;
       r.peak_t.push_back(peak);
       r.piston_t.push_back(T.empty() ? kNaN : T[0]);
     }
@@ -248,10 +315,13 @@ nlohmann::json run_shock_local(const Config& cfg, const RunOptions& opt, io::Out
       // at the piston (shocked while the shock was still forming) and of the front itself.
       for (auto s = static_cast<std::size_t>(0.4 * front / w); (static_cast<double>(s) + 1) * w < 0.8 * front; ++s) {
         if (!std::isfinite(T[s])) continue;
-        pr += rho[s]; pt += T[s]; pn += 1;
+        pr += rho[s];
+        pt += T[s];
+        pn += 1;
       }
     sc["post_shock_density_ratio"] = pn > 0 ? pr / pn : kNaN;
     sc["post_shock_temperature_ratio"] = pn > 0 ? pt / pn : kNaN;
+    if (ck) ck->save_done(k, r);
     return r;
   };
   // Ordered reduction: realization k is folded in only after k-1, whatever the thread count.

@@ -24,12 +24,20 @@ struct ShockFrame {
   double time;    ///< tau1 since the piston started
   double piston;  ///< piston position (lambda1)
   std::vector<double> x, y, vx, vy;
+  template <class Ar>
+  void serialize(Ar& ar) {  // checkpoints (io/archive.hpp)
+    ar(time, piston, x, y, vx, vy);
+  }
 };
 
 struct ShockGrid {
   double time;
   std::size_t nx, ny;
   std::vector<double> density, ux, uy;  ///< rho/rho1 and mean velocity (u_rms1) per cell, lab frame
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(time, nx, ny, density, ux, uy);
+  }
 };
 
 struct ShockRealization {
@@ -40,6 +48,10 @@ struct ShockRealization {
   std::vector<ShockFrame> frames;
   std::vector<ShockGrid> grids;
   std::map<std::string, double> scalars;
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(index, strips, transverse, front, peak_t, piston_t, frames, grids, scalars);
+  }
 };
 
 /// Fixed facts of a shock run that follow from its config.

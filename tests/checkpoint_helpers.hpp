@@ -1,0 +1,45 @@
+#pragma once
+// Shared by the checkpoint tests (tests/scenario/checkpoint_test.cpp, in process, and
+// tests/cli/checkpoint_cli_test.cpp, through the binary): file bytes, the physics of a
+// summary, and a fresh scratch directory per test.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace hardshock::testing {
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// A summary without its wall-clock keys (top level and per realization): what a resumed run
+/// must reproduce exactly.
+inline nlohmann::json physics_of(nlohmann::json s) {
+  for (const char* k : {"wall_seconds", "wall_seconds_stderr", "wall_seconds_total",
+                        "collisions_per_second", "collisions_per_second_stderr"}) {
+    s.erase(k);
+    if (s.contains("per_realization")) s["per_realization"].erase(k);
+  }
+  return s;
+}
+
+/// An empty directory named after the running test (removed first if it exists).
+inline std::filesystem::path fresh_test_dir(const std::string& prefix) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const auto dir =
+      std::filesystem::temp_directory_path() /
+      (prefix + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace hardshock::testing

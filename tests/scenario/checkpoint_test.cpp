@@ -1,0 +1,224 @@
+// Checkpoints in the scenarios (scenario/checkpoint.hpp), in process: saving never changes the
+// outputs, a stop saves the realizations in progress and a resume from them writes the same
+// files, finished realizations are taken from their files (shock, equilibrium, cooling), and a
+// damaged or foreign checkpoint file is refused.
+#include "scenario/checkpoint.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "../checkpoint_helpers.hpp"
+#include "io/archive.hpp"
+#include "io/atomic_file.hpp"
+#include "io/config.hpp"
+#include "scenario/cooling.hpp"
+#include "scenario/equilibrium.hpp"
+#include "scenario/shock.hpp"
+
+namespace hardshock {
+namespace {
+
+namespace fs = std::filesystem;
+
+using testing::fresh_test_dir;
+using testing::physics_of;
+using testing::slurp;
+
+class CheckpointTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = fresh_test_dir("hardshock_ckpt_");
+    request_stop(0);
+  }
+  void TearDown() override {
+    request_stop(0);
+    fs::remove_all(root_);
+  }
+  // A Checkpoint in DIR/checkpoint, saving at every canonical point.
+  std::unique_ptr<Checkpoint> checkpoint(const fs::path& dir, const Config& cfg,
+                                         double interval = 1e-9) {
+    fs::create_directories(Checkpoint::dir_of(dir));
+    return std::make_unique<Checkpoint>(Checkpoint::dir_of(dir), interval, cfg.string("scenario"),
+                                        Checkpoint::run_identity(cfg.to_toml(false)));
+  }
+  fs::path root_;
+};
+
+Config small_shock() {
+  Config c;
+  c.set("system.n=2000");
+  c.set("run.thermalize=1");
+  c.set("run.piston_displacement=20");
+  c.set("run.realizations=3");
+  c.set("sampling.snapshot_realizations=2");
+  c.set("sampling.grid_times=[0.2, 0.6]");
+  c.validate();
+  return c;
+}
+
+nlohmann::json shock_run(const Config& c, const fs::path& dir, RunOptions opt = {}) {
+  io::OutputDir out(dir);
+  const auto s = run_shock(c, opt, out);
+  out.keep();
+  return s;
+}
+
+TEST_F(CheckpointTest, ShockSavingCheckpointsDoesNotChangeOutputs) {
+  const Config c = small_shock();
+  const auto ref = shock_run(c, root_ / "plain");
+  auto ck = checkpoint(root_ / "ck", c);
+  RunOptions opt;
+  opt.jobs = 2;
+  opt.checkpoint = ck.get();
+  const auto s = shock_run(c, root_ / "ck", opt);
+  for (const char* f : {"fields.h5", "snapshots.h5"})
+    EXPECT_EQ(slurp(root_ / "plain" / f), slurp(root_ / "ck" / f)) << f;
+  EXPECT_EQ(physics_of(ref), physics_of(s));
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_TRUE(
+        fs::exists(Checkpoint::dir_of(root_ / "ck") / ("done_" + std::to_string(k) + ".bin")));
+    EXPECT_FALSE(
+        fs::exists(Checkpoint::dir_of(root_ / "ck") / ("partial_" + std::to_string(k) + ".bin")));
+  }
+  // Everything from the done files: the same again.
+  const auto again = shock_run(c, root_ / "ck2", opt);
+  EXPECT_EQ(slurp(root_ / "plain" / "fields.h5"), slurp(root_ / "ck2" / "fields.h5"));
+  EXPECT_EQ(physics_of(ref), physics_of(again));
+}
+
+TEST_F(CheckpointTest, ShockStopSavesPartialStatesAndResumeIsIdentical) {
+  const Config c = small_shock();
+  shock_run(c, root_ / "plain");
+  const fs::path dir = root_ / "ck";
+  auto ck = checkpoint(dir, c, 1e9);  // saves only when asked to stop
+  RunOptions opt;
+  opt.jobs = 2;
+  opt.checkpoint = ck.get();
+  // Stop once the first realization is well into the piston phase (its field file is written
+  // at the end, so watch the clock instead: the thermalization takes a few ms here).
+  std::atomic<bool> finished{false};
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+    if (!finished) request_stop(SIGTERM);
+  });
+  bool stopped = false;
+  try {
+    shock_run(c, dir, opt);
+  } catch (const StopRequested& e) {
+    stopped = true;
+    EXPECT_EQ(e.signal, SIGTERM);
+  }
+  finished = true;
+  stopper.join();
+  request_stop(0);
+  if (!stopped) GTEST_SKIP() << "the run finished before the stop (machine too fast for this test)";
+  EXPECT_FALSE(fs::exists(dir / "fields.h5")) << "a stopped run writes no final outputs";
+  bool partial = false;
+  for (const auto& e : fs::directory_iterator(Checkpoint::dir_of(dir)))
+    partial = partial || e.path().filename().string().rfind("partial_", 0) == 0;
+  EXPECT_TRUE(partial) << "no realization in progress was saved";
+  opt.jobs = 1;  // another thread count on resume
+  shock_run(c, dir, opt);
+  for (const char* f : {"fields.h5", "snapshots.h5"})
+    EXPECT_EQ(slurp(root_ / "plain" / f), slurp(dir / f)) << f;
+}
+
+TEST_F(CheckpointTest, ForeignOrDamagedCheckpointFilesAreRefused) {
+  Config c = small_shock();
+  c.set("run.realizations=1");
+  const fs::path dir = root_ / "ck";
+  {
+    auto ck = checkpoint(dir, c);
+    RunOptions opt;
+    opt.checkpoint = ck.get();
+    shock_run(c, dir, opt);
+  }
+  // Another config: its identity differs.
+  Config other = c;
+  other.set("run.seed=2");
+  {
+    auto ck = checkpoint(dir, other);
+    RunOptions opt;
+    opt.checkpoint = ck.get();
+    io::OutputDir out(root_ / "other");
+    EXPECT_THROW(run_shock(other, opt, out), io::ArchiveError);
+  }
+  // A flipped byte.
+  const fs::path f = Checkpoint::dir_of(dir) / "done_0.bin";
+  std::string b = slurp(f);
+  b[b.size() / 2] ^= 1;
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << b;
+  auto ck = checkpoint(dir, c);
+  RunOptions opt;
+  opt.checkpoint = ck.get();
+  io::OutputDir out(root_ / "damaged");
+  EXPECT_THROW(run_shock(c, opt, out), io::ArchiveError);
+}
+
+TEST_F(CheckpointTest, EquilibriumKeepsFinishedRealizations) {
+  Config c;
+  c.set("scenario=equilibrium");
+  c.set("system.n=300");
+  c.set("system.aspect_ratio=1");
+  c.set("boundary.x=periodic");
+  c.set("boundary.y=periodic");
+  c.set("run.thermalize=1");
+  c.set("run.duration=2");
+  c.set("run.realizations=3");
+  c.validate();
+  const auto ref = run_equilibrium(c, RunOptions{});
+  auto ck = checkpoint(root_ / "ck", c);
+  RunOptions opt;
+  opt.jobs = 2;
+  opt.checkpoint = ck.get();
+  EXPECT_EQ(physics_of(run_equilibrium(c, opt)), physics_of(ref));
+  // Realization 1 lost (killed before it finished), 0 and 2 kept: the same summary.
+  fs::remove(Checkpoint::dir_of(root_ / "ck") / "done_1.bin");
+  EXPECT_EQ(physics_of(run_equilibrium(c, opt)), physics_of(ref));
+  EXPECT_TRUE(fs::exists(Checkpoint::dir_of(root_ / "ck") / "done_1.bin"));
+}
+
+TEST_F(CheckpointTest, CoolingKeepsFinishedRealizations) {
+  Config c;
+  c.set("scenario=cooling");
+  c.set("system.n=300");
+  c.set("system.packing_fraction=0.05");
+  c.set("system.aspect_ratio=1");
+  c.set("boundary.x=periodic");
+  c.set("boundary.y=periodic");
+  c.set("collision.model=restitution");
+  c.set("collision.restitution=0.9");
+  c.set("run.thermalize=1");
+  c.set("run.duration=2");
+  c.set("run.realizations=3");
+  c.validate();
+  nlohmann::json ref;
+  {
+    io::OutputDir out(root_ / "plain");
+    ref = run_cooling(c, RunOptions{}, out);
+    out.keep();
+  }
+  auto ck = checkpoint(root_ / "ck", c);
+  RunOptions opt;
+  opt.jobs = 2;
+  opt.checkpoint = ck.get();
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1) fs::remove(Checkpoint::dir_of(root_ / "ck") / "done_0.bin");
+    io::OutputDir out(root_ / "ck");
+    EXPECT_EQ(physics_of(run_cooling(c, opt, out)), physics_of(ref)) << "pass " << pass;
+    out.keep();
+    EXPECT_EQ(slurp(root_ / "plain" / "cooling.h5"), slurp(root_ / "ck" / "cooling.h5"))
+        << "pass " << pass;
+  }
+}
+
+}  // namespace
+}  // namespace hardshock
