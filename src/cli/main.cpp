@@ -21,8 +21,9 @@ Event-driven molecular dynamics of 2D hard disks with activated inelastic collis
 piston-driven shock experiment of Sirmas & Radulescu.
 
 commands:
-  run [CONFIG.toml] [--set KEY=VALUE]... [--out DIR] [--check] [--jobs J]
-                       run a scenario (equilibrium, shock, cooling); see `hardshock run --help`
+  run [CONFIG.toml] [--set KEY=VALUE]... [--out DIR] [--check] [--jobs J] [--resume DIR]
+                       run a scenario (equilibrium, shock, cooling), or continue a checkpointed
+                       one; see `hardshock run --help`
   sweep CONFIG --vary KEY=V1,V2,... [--set ...] [--out DIR] [--jobs J]
                        one shock ensemble per value, resumable; table of end states, D and
                        theory (DIR/sweep.csv, DIR/sweep.h5)

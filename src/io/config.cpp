@@ -57,7 +57,9 @@ std::vector<KeySpec> build_schema() {
   add({"run.realizations", K::Integer, "1", 1, 1e7, false, false, {}, "-",
        "independent realizations in the ensemble"});
   add({"run.checkpoint_interval", K::Real, "0.0", 0, 1e9, false, false, {}, "s (wall)",
-       "write a checkpoint this often (0: never)"});
+       "checkpoint: save each realization in progress at its first regrid this long after "
+       "its last save, and every finished one, in DIR/checkpoint/ (0: never; continue with "
+       "run --resume DIR)"});
   add({"sampling.interval", K::Real, "0.05", 0, 1e9, true, false, {}, "tau1",
        "time between samples of the coarse-grained fields"});
   add({"sampling.strip_width", K::Real, "0.5", 0, 1e9, true, false, {}, "lambda1",
