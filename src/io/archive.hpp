@@ -62,7 +62,10 @@ class OutArchive {
   const std::string& bytes() const { return buf_; }
 
  private:
-  void raw(const void* p, std::size_t n) { buf_.append(static_cast<const char*>(p), n); }
+  void raw(const void* p, std::size_t n) {
+    if (n > 0)
+      buf_.append(static_cast<const char*>(p), n);  // (an empty vector's data() may be null)
+  }
   template <class T>
   void put(const T& v) {
     namespace d = archive_detail;
@@ -121,6 +124,7 @@ class InArchive {
   void raw(void* p, std::size_t n) {
     if (n > buf_.size() - pos_)
       throw ArchiveError(what_ + ": truncated (another layout, or a damaged file)");
+    if (n == 0) return;  // (an empty vector's data() may be null)
     std::memcpy(p, buf_.data() + pos_, n);
     pos_ += n;
   }

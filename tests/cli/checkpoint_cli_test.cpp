@@ -146,9 +146,14 @@ TEST_F(CheckpointCli, KilledRunsResumeToIdenticalOutputs) {
 TEST_F(CheckpointCli, SigtermAndSigintStopCleanlyAndResume) {
   // Saves only when stopped (the interval is never reached).
   const auto args = shock_args("1000");
+  const auto r0 = std::chrono::steady_clock::now();
   ASSERT_EQ(run(cat(cat({"run"}, args), {"--jobs", "2", "--out", "ref"})), 0) << err();
+  const double full = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+  // Signal at 40% of an uninterrupted run's wall time: past the thermalization (a small part of
+  // it), so the realizations in progress have canonical points to save at, however slow the
+  // machine.
   const pid_t pid = spawn(cat(cat({"run"}, args), {"--jobs", "2", "--out", "b"}));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::this_thread::sleep_for(std::chrono::duration<double>(0.4 * full));
   ASSERT_EQ(::kill(pid, SIGTERM), 0);
   const auto t0 = std::chrono::steady_clock::now();
   const int code = wait_for(pid, 30);

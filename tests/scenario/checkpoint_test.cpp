@@ -96,17 +96,19 @@ TEST_F(CheckpointTest, ShockSavingCheckpointsDoesNotChangeOutputs) {
 
 TEST_F(CheckpointTest, ShockStopSavesPartialStatesAndResumeIsIdentical) {
   const Config c = small_shock();
+  const auto t0 = std::chrono::steady_clock::now();
   shock_run(c, root_ / "plain");
+  const double full = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const fs::path dir = root_ / "ck";
   auto ck = checkpoint(dir, c, 1e9);  // saves only when asked to stop
   RunOptions opt;
   opt.jobs = 2;
   opt.checkpoint = ck.get();
-  // Stop once the first realization is well into the piston phase (its field file is written
-  // at the end, so watch the clock instead: the thermalization takes a few ms here).
+  // Stop at 30% of the uninterrupted run's time: the first two realizations are past their
+  // (short) thermalization, so they have canonical points to save at.
   std::atomic<bool> finished{false};
   std::thread stopper([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+    std::this_thread::sleep_for(std::chrono::duration<double>(0.3 * full));
     if (!finished) request_stop(SIGTERM);
   });
   bool stopped = false;
