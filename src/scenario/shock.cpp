@@ -28,6 +28,9 @@
 namespace hardshock {
 namespace {
 
+// Piston travel between two regrids by default (lambda1; neighbour.regrid_interval = 0).
+constexpr double kRegridPistonTravel = 2.0;
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 enum { kCount = 0, kDensity = 1, kU = 3, kT = 5 };
 
@@ -117,7 +120,11 @@ nlohmann::json run_shock_local(const Config& cfg, const RunOptions& opt, io::Out
   const double dt = cfg.real("sampling.interval");
   const double w = cfg.real("sampling.strip_width");
   const auto samples = static_cast<std::size_t>(std::floor(duration / dt + 1e-9)) + 1;
-  const double regrid = cfg.real("neighbour.regrid_interval");
+  // Regrids (tau1 apart): by default whenever the piston has moved 2 lambda1 (0.1 tau1 in the
+  // headline case; a weak shock's profile changes slowly, and regridding it at the headline's
+  // rate made regrids most of its cost). None with the piston at rest.
+  const double regrid_set = cfg.real("neighbour.regrid_interval");
+  const double regrid = regrid_set > 0 ? regrid_set : up > 0 ? kRegridPistonTravel / up : 0.0;
   const auto snap_real = cfg.integer("sampling.snapshot_realizations");
   const double gcell = cfg.real("sampling.grid_cell");
   const double ustar = cfg.real("collision.threshold");

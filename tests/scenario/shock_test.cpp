@@ -114,9 +114,11 @@ TEST(ShockScenario, FieldsLayout) {
 }
 
 TEST(ShockScenario, ElasticPistonRoughlyOnTheHugoniot) {
-  // Coarse (small box, short run): 5% of D; the validate label holds the statistical test.
+  // Coarse (small box, short run; the validate label holds the tight test). Tolerance: 4
+  // standard errors of the ensemble's D (about 0.2 each with 6 realizations: the fit over a
+  // short trajectory is noisy), plus 2% for the formation transient inside the fit window.
   Config c = small_shock(5, "elastic");
-  c.set("run.realizations=2");
+  c.set("run.realizations=6");
   const fs::path dir = fs::temp_directory_path() / "hardshock_shock_hug";
   fs::remove_all(dir);
   io::OutputDir out(dir);
@@ -124,7 +126,9 @@ TEST(ShockScenario, ElasticPistonRoughlyOnTheHugoniot) {
   opt.jobs = 2;
   const auto s = run_shock(c, opt, out);
   const auto th = theory::elastic_shock(5.0, 0.012);
-  EXPECT_NEAR(s["shock_speed"].get<double>(), th.shock_speed, 0.05 * th.shock_speed);
+  const double se = s["shock_speed_stderr"].get<double>();
+  EXPECT_NEAR(s["shock_speed"].get<double>(), th.shock_speed, 4 * se + 0.02 * th.shock_speed)
+      << "stderr " << se;
   fs::remove_all(dir);
 }
 
