@@ -7,8 +7,12 @@ deps:
 build: deps
 	@cmake --preset release >/dev/null
 	@cmake --build --preset release -j $(JOBS)
+# The headline ensemble: 50 realizations (the paper's) take about 5 minutes on 2 cores.
+REALIZATIONS ?= 50
 run: build
-	./build/bin/hardshock run --jobs $(JOBS) --out runs/main
+	./build/bin/hardshock run --jobs $(JOBS) --set run.realizations=$(REALIZATIONS) --out runs/main
+	./build/bin/hardshock analyze runs/main >/dev/null
+	/usr/bin/python3 python/make_figures.py paper/main_run.json
 test: build
 	cd build && ctest -LE validate --output-on-failure -j $(JOBS) --timeout 900
 validate: build
