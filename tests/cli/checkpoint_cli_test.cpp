@@ -130,10 +130,16 @@ TEST_F(CheckpointCli, KilledRunsResumeToIdenticalOutputs) {
     }
     if (code < 0) {
       ::kill(pid, SIGKILL);
-      EXPECT_EQ(wait_for(pid, 10), 128 + SIGKILL);
+      const int k = wait_for(pid, 10);
+      if (k == 0) {
+        code = 0;  // it finished in the moment between the deadline and the kill
+        continue;
+      }
+      EXPECT_EQ(k, 128 + SIGKILL);
       ++killed;
+      // Killed while writing the final outputs, some may exist already: the checkpoint stays
+      // until every output is written, so the resume completes them.
       EXPECT_TRUE(fs::exists(dir_ / "b" / "checkpoint" / "config.toml"));
-      EXPECT_FALSE(fs::exists(dir_ / "b" / "fields.h5"));
     } else {
       EXPECT_EQ(code, 0) << err();
     }
