@@ -100,33 +100,47 @@ TEST_F(CheckpointTest, ShockStopSavesPartialStatesAndResumeIsIdentical) {
   shock_run(c, root_ / "plain");
   const double full = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const fs::path dir = root_ / "ck";
-  auto ck = checkpoint(dir, c, 1e9);  // saves only when asked to stop
   RunOptions opt;
   opt.jobs = 2;
-  opt.checkpoint = ck.get();
-  // Stop at 30% of the uninterrupted run's time: the first two realizations are past their
-  // (short) thermalization, so they have canonical points to save at.
-  std::atomic<bool> finished{false};
-  std::thread stopper([&] {
-    std::this_thread::sleep_for(std::chrono::duration<double>(0.3 * full));
-    if (!finished) request_stop(SIGTERM);
-  });
-  bool stopped = false;
-  try {
-    shock_run(c, dir, opt);
-  } catch (const StopRequested& e) {
-    stopped = true;
-    EXPECT_EQ(e.signal, SIGTERM);
+  // The stop must land after the thermalization (no canonical points there) and before the end.
+  // A delay as a fraction of the uninterrupted run's wall time, bisected when the machine's
+  // speed changes between runs: too late (finished) halves it, too early (nothing saved) moves
+  // it up. Never skipped: eight misses fail the test.
+  double lo = 0.0, hi = 1.0, frac = 0.3;
+  bool saved = false;
+  decltype(checkpoint(dir, c, 1e9)) ck;  // kept from the attempt that saved, for the resume
+  for (int attempt = 0; attempt < 8 && !saved; ++attempt) {
+    ck.reset();
+    fs::remove_all(dir);
+    ck = checkpoint(dir, c, 1e9);  // saves only when asked to stop
+    opt.checkpoint = ck.get();
+    std::atomic<bool> finished{false};
+    std::thread stopper([&] {
+      std::this_thread::sleep_for(std::chrono::duration<double>(frac * full));
+      if (!finished) request_stop(SIGTERM);
+    });
+    bool stopped = false;
+    try {
+      shock_run(c, dir, opt);
+    } catch (const StopRequested& e) {
+      stopped = true;
+      EXPECT_EQ(e.signal, SIGTERM);
+    }
+    finished = true;
+    stopper.join();
+    request_stop(0);
+    bool partial = false;
+    if (stopped) {
+      EXPECT_FALSE(fs::exists(dir / "fields.h5")) << "a stopped run writes no final outputs";
+      for (const auto& e : fs::directory_iterator(Checkpoint::dir_of(dir)))
+        partial = partial || e.path().filename().string().rfind("partial_", 0) == 0;
+    }
+    saved = stopped && partial;
+    if (!stopped) hi = frac;                   // too late
+    else if (!partial) lo = frac;              // too early
+    frac = 0.5 * (lo + hi);
   }
-  finished = true;
-  stopper.join();
-  request_stop(0);
-  if (!stopped) GTEST_SKIP() << "the run finished before the stop (machine too fast for this test)";
-  EXPECT_FALSE(fs::exists(dir / "fields.h5")) << "a stopped run writes no final outputs";
-  bool partial = false;
-  for (const auto& e : fs::directory_iterator(Checkpoint::dir_of(dir)))
-    partial = partial || e.path().filename().string().rfind("partial_", 0) == 0;
-  EXPECT_TRUE(partial) << "no realization in progress was saved";
+  ASSERT_TRUE(saved) << "no stop landed between the thermalization and the end in 8 attempts";
   opt.jobs = 1;  // another thread count on resume
   shock_run(c, dir, opt);
   for (const char* f : {"fields.h5", "snapshots.h5"})
