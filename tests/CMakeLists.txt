@@ -29,4 +29,10 @@ set_tests_properties(python_figures PROPERTIES LABELS unit TIMEOUT 900)
 if(MPI_CXX_FOUND)
   add_test(NAME mpi_two_ranks COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallel_mpi_test.sh $<TARGET_FILE:hardshock>)
   set_tests_properties(mpi_two_ranks PROPERTIES LABELS unit TIMEOUT 600)
+  if(HARDSHOCK_SANITIZE)
+    # OpenMPI keeps allocations of its dlopen'ed components past MPI_Finalize, which
+    # LeakSanitizer reports as leaks of unknown modules (nothing of ours). Leak checking stays
+    # on in every other test; ASan's other checks and UBSan stay on here.
+    set_tests_properties(mpi_two_ranks PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  endif()
 endif()
