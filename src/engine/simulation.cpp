@@ -64,7 +64,7 @@ void Simulation::place_in_grid() {
   grid_.reset_membership(kin_.size());
   for (std::int32_t i = 0; i < static_cast<std::int32_t>(kin_.size()); ++i) {
     const Kin& a = kin_[i];
-    ev_[i].cell = grid_.locate(x_at(a), y_at(a));
+    ev_[i].cell = grid_.locate(grid_x_at(a), y_at(a));
     grid_.insert(i, ev_[i].cell);
   }
   resort();
@@ -75,6 +75,7 @@ void Simulation::place_in_grid() {
 }
 
 void Simulation::regrid_uniform() {
+  grid_x_ = grid_u_ = 0.0;
   const GridGeometry g{box_.lx, box_.ly, box_.periodic_x, box_.periodic_y, diameter_};
   const double n = static_cast<double>(kin_.size()) / (box_.lx * box_.ly);
   const double occ =
@@ -85,11 +86,21 @@ void Simulation::regrid_uniform() {
 }
 
 void Simulation::regrid_profile(double bin) {
-  const GridGeometry g{box_.lx, box_.ly, box_.periodic_x, box_.periodic_y, diameter_};
-  const auto nbins = std::max<std::size_t>(1, static_cast<std::size_t>(box_.lx / bin));
+  // In the piston frame (a periodic x axis has no piston: the grid stays at rest). The grid
+  // spans [piston now, lx]; afterwards the far wall only comes closer in this frame.
+  double lx = box_.lx;
+  if (box_.periodic_x) {
+    grid_x_ = grid_u_ = 0.0;
+  } else {
+    grid_u_ = box_.piston_u;
+    grid_x_ = box_.piston_position(0.0);
+    lx = box_.lx - box_.piston_position(now_);
+  }
+  const GridGeometry g{lx, box_.ly, box_.periodic_x, box_.periodic_y, diameter_};
+  const auto nbins = std::max<std::size_t>(1, static_cast<std::size_t>(lx / bin));
   std::vector<std::int64_t> counts(nbins, 0);
   for (const Kin& a : kin_) {
-    const auto b = std::clamp<std::int64_t>(static_cast<std::int64_t>(x_at(a) / box_.lx * nbins), 0,
+    const auto b = std::clamp<std::int64_t>(static_cast<std::int64_t>(grid_x_at(a) / lx * nbins), 0,
                                             static_cast<std::int64_t>(nbins) - 1);
     ++counts[b];
   }
@@ -529,15 +540,17 @@ void Simulation::schedule(std::int32_t i) {
   }
   // Cell crossing, at the absolute time x0 + vx t = bound; outer faces of walled axes are
   // handled by the wall events.
+  // (x in the grid frame: x0 - grid_x_ + (vx - grid_u_) t.)
   const CellGrid::CellClass& k = grid_.cell_class(e.cell);
-  const bool right = a.vx > 0.0, up = a.vy > 0.0;
+  const double gvx = a.vx - grid_u_;
+  const bool right = gvx > 0.0, up = a.vy > 0.0;
   double xb, yb;
   grid_.exit_bounds(e.cell, right, up, xb, yb);
   double tc = kNever;
   int fc = 0;
   const int fx = right ? 1 : 0, fy = up ? 3 : 2;
-  if (a.vx != 0.0 && !((k.blocked >> fx) & 1u)) {
-    tc = std::max(now_, (xb - a.x0) / a.vx);
+  if (gvx != 0.0 && !((k.blocked >> fx) & 1u)) {
+    tc = std::max(now_, (xb - (a.x0 - grid_x_)) / gvx);
     fc = fx;
   }
   if (a.vy != 0.0 && !((k.blocked >> fy) & 1u)) {
@@ -798,6 +811,7 @@ void Simulation::rebase() {
   for (auto& t : last_collision_) t -= shift;
   box_.piston_x = box_.piston_position(now_);
   box_.piston_t = 0.0;
+  grid_x_ += grid_u_ * shift;
   queue_.shift(shift);
   origin_ += shift;
   now_ = 0.0;
@@ -808,7 +822,10 @@ void Simulation::set_piston_speed(double u) {
   box_.piston_x = box_.piston_position(now_);
   box_.piston_t = now_;
   box_.piston_u = u;
-  predict_all();
+  // A grid in the piston frame follows the piston: rebuilt in the new frame (a grid left
+  // behind by a slower piston would lose the disks between them).
+  if (rebuilt_bin_ > 0 && grid_u_ != u && !box_.periodic_x) regrid_profile(rebuilt_bin_);
+  else predict_all();
 }
 
 // ---------------------------------------------------------------- diagnostics ----------
@@ -820,7 +837,7 @@ std::size_t Simulation::audit(double tolerance) {
   const double limit2 = sigma2_ * (1.0 - tolerance) * (1.0 - tolerance);
   const double slack = 1e-9 * std::max(box_.lx, box_.ly);
   for (std::int32_t i = 0; i < static_cast<std::int32_t>(kin_.size()); ++i) {
-    const double x = x_at(kin_[i]), y = y_at(kin_[i]);
+    const double x = x_at(kin_[i]), y = y_at(kin_[i]), gx = grid_x_at(kin_[i]);
     const std::int32_t cell = ev_[i].cell;
     if (!box_.periodic_x && (x < box_.piston_position(now_) + r * (1 - tolerance) - slack ||
                              x > box_.lx - r * (1 - tolerance) + slack))
@@ -829,7 +846,7 @@ std::size_t Simulation::audit(double tolerance) {
       ++problems;
     double x0, x1, y0, y1;
     grid_.bounds(cell, x0, x1, y0, y1);
-    if (x < x0 - slack || x > x1 + slack || y < y0 - slack || y > y1 + slack) ++problems;
+    if (gx < x0 - slack || gx > x1 + slack || y < y0 - slack || y > y1 + slack) ++problems;
     if (grid_.cell_of(i) != cell) ++problems;
     for (const CellGrid::Image& im : grid_.images(grid_.cell_class(cell))) {
       for (const std::int32_t j : grid_.members(cell + im.delta)) {

@@ -118,7 +118,8 @@ class Simulation {
   const std::vector<Disk>& disks() const { return disks_; }
   void sync();
 
-  /// Sets the piston speed from now on (u_rms1) and re-predicts.
+  /// Sets the piston speed from now on (u_rms1) and re-predicts; a grid moving with the piston
+  /// (regrid_profile) is rebuilt in the new piston frame.
   void set_piston_speed(double u);
   double piston_position() const { return box_.piston_position(now_); }
   const Boundaries& boundaries() const { return box_; }
@@ -127,10 +128,17 @@ class Simulation {
   void reset_counters() { counters_ = {}; }
   void set_observer(CollisionObserver* obs) { observer_ = obs; }
 
-  /// Rebuilds the neighbour grid: uniform cells for the mean density, or slabs following the
-  /// density profile along x (bins of width `bin` lambda1).
+  /// Rebuilds the neighbour grid: uniform cells for the mean density over the whole box, at
+  /// rest; or slabs following the density profile along x (bins of width `bin` lambda1) in the
+  /// piston's frame: the grid spans [piston, lx] and moves with the piston. Why the moving
+  /// frame: shocked gas streams at the piston speed, and a grid at rest would see it cross
+  /// cells by that bulk motion (in the headline case five crossings per collision); in the
+  /// piston frame only the dilute gas ahead of the shock streams through the (large) cells.
   void regrid_uniform();
   void regrid_profile(double bin);
+  /// Lab x (lambda1) of the neighbour grid's origin now, and its speed (u_rms1).
+  double grid_origin() const { return grid_x_ + grid_u_ * now_; }
+  double grid_speed() const { return grid_u_; }
   /// The neighbour grid. Its membership lists hold internal disk indices (cell order, not the
   /// order of disks()).
   const CellGrid& grid() const { return grid_; }
@@ -181,6 +189,9 @@ class Simulation {
   void execute_crossing(std::int32_t i, int face);
 
   double x_at(const Kin& k) const { return k.x0 + k.vx * now_; }
+  // The grid frame: grid x = (x0 - grid_x_) + (vx - grid_u_) t. With the grid at rest
+  // (grid_x_ = grid_u_ = 0) this is exactly x_at, so a resting grid runs as it always did.
+  double grid_x_at(const Kin& k) const { return (k.x0 - grid_x_) + (k.vx - grid_u_) * now_; }
   double y_at(const Kin& k) const { return k.y0 + k.vy * now_; }
   // New velocity for a disk at (x, y) now: keeps the trajectory through that point.
   void set_velocity(Kin& k, double x, double y, double vx, double vy) const {
@@ -243,6 +254,8 @@ class Simulation {
   // The last grid rebuild, for save_state: regrid_profile's bin (0: uniform), and the event
   // count and clock then.
   double rebuilt_bin_ = 0.0;
+  // The grid frame: lab x of the grid origin at engine time 0 (lambda1) and the grid's speed.
+  double grid_x_ = 0.0, grid_u_ = 0.0;
   std::uint64_t rebuilt_events_ = ~std::uint64_t{0};
   double rebuilt_now_ = 0.0, rebuilt_origin_ = 0.0;
 };

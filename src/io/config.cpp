@@ -76,8 +76,8 @@ std::vector<KeySpec> build_schema() {
        "target mean number of disks per neighbour cell, 0: automatic from the local packing fraction "
        "(about 3 at eta 0.012, 1 at 0.1; cells are never smaller than d)"});
   add({"neighbour.regrid_interval", K::Real, "0.0", 0, 1e9, false, false, {}, "tau1",
-       "rebuild the density-adapted cell grid this often; 0: each time the piston has moved 2 lambda1 "
-       "(2/u_p tau1)"});
+       "rebuild the density-adapted cell grid (it moves with the piston) this often; 0: each time the "
+       "elastic-Hugoniot shock front has moved 2 lambda1 ahead of the piston (2/(D-u_p) tau1)"});
   return s;
 }
 

@@ -24,14 +24,24 @@
 #include "scenario/ensemble.hpp"
 #include "scenario/shock_ensemble.hpp"
 #include "scenario/summary_stats.hpp"
+#include "theory/shock.hpp"
 
 namespace hardshock {
 namespace {
 
-// Piston travel between two regrids by default (lambda1; neighbour.regrid_interval = 0).
-constexpr double kRegridPistonTravel = 2.0;
+// Travel of the shock front in the piston frame between two regrids by default (lambda1;
+// neighbour.regrid_interval = 0). The grid moves with the piston, so the layout goes stale as
+// the front runs ahead of the piston at D - u_p; the elastic Hugoniot's D bounds the real
+// (relaxing, slower) front from above, so regrids come at least this often.
+constexpr double kRegridFrontTravel = 2.0;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double default_regrid_interval(double up, double eta1) {
+  if (!(up > 0)) return 0.0;
+  const double gap = theory::elastic_shock(up, eta1).shock_speed - up;  // front speed, piston frame
+  return gap > 0 ? kRegridFrontTravel / gap : kRegridFrontTravel / up;
+}
 enum { kCount = 0, kDensity = 1, kU = 3, kT = 5 };
 
 /// Calls a function at fixed absolute times (snapshots, grids, regrids).
@@ -120,11 +130,11 @@ nlohmann::json run_shock_local(const Config& cfg, const RunOptions& opt, io::Out
   const double dt = cfg.real("sampling.interval");
   const double w = cfg.real("sampling.strip_width");
   const auto samples = static_cast<std::size_t>(std::floor(duration / dt + 1e-9)) + 1;
-  // Regrids (tau1 apart): by default whenever the piston has moved 2 lambda1 (0.1 tau1 in the
-  // headline case; a weak shock's profile changes slowly, and regridding it at the headline's
-  // rate made regrids most of its cost). None with the piston at rest.
+  // Regrids (tau1 apart): by default whenever the elastic shock front has moved 2 lambda1 in
+  // the piston frame (0.185 tau1 in the headline case, 1.9 tau1 at u_p = 1). None with the
+  // piston at rest.
   const double regrid_set = cfg.real("neighbour.regrid_interval");
-  const double regrid = regrid_set > 0 ? regrid_set : up > 0 ? kRegridPistonTravel / up : 0.0;
+  const double regrid = regrid_set > 0 ? regrid_set : default_regrid_interval(up, g.packing_fraction);
   const auto snap_real = cfg.integer("sampling.snapshot_realizations");
   const double gcell = cfg.real("sampling.grid_cell");
   const double ustar = cfg.real("collision.threshold");

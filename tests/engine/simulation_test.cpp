@@ -366,6 +366,55 @@ TEST(Boundaries, PistonReflectsElasticallyInItsFrameAndBooksItsWork) {
   EXPECT_NEAR(slow.disks()[0].x, 3.0 + 0.8, 1e-12);
 }
 
+TEST(Boundaries, DensityAdaptedGridMovesWithThePiston) {
+  // Two disks riding along with the piston (vx = u_p, vy = 0) never cross a cell face of a
+  // grid in the piston frame; a grid at rest sees them cross one column after another.
+  const double up = 3.0;
+  const std::vector<Disk> riders = {disk(5, 3, up, 0), disk(9, 7, up, 0)};
+  // Cells of about 2 lambda1 in both (0.02 disks per cell at this density).
+  Simulation moving(riders, 1.0, walls(40, 10), ElasticRule{}, 0.02);
+  moving.set_piston_speed(up);
+  moving.regrid_profile(2.0);
+  EXPECT_EQ(moving.grid_speed(), up);
+  EXPECT_EQ(moving.grid_origin(), moving.piston_position());
+  moving.run_until(8.0);  // the riders move 24 lambda1 with the piston, short of the far wall
+  EXPECT_EQ(moving.counters().cell_crossings, 0u);
+  EXPECT_EQ(moving.counters().piston_collisions, 0u);
+  EXPECT_EQ(moving.audit(), 0u);
+  EXPECT_DOUBLE_EQ(moving.grid_origin(), moving.piston_position());
+
+  Simulation resting(riders, 1.0, walls(40, 10), ElasticRule{}, 0.02);
+  resting.set_piston_speed(up);
+  resting.run_until(8.0);
+  EXPECT_EQ(resting.grid_speed(), 0.0);
+  EXPECT_GE(resting.counters().cell_crossings, 2u * 10u);  // 24 lambda1 through 2-wide cells
+  EXPECT_EQ(resting.audit(), 0u);
+  for (std::size_t k = 0; k < riders.size(); ++k) {
+    EXPECT_DOUBLE_EQ(moving.disks()[k].x, riders[k].x + up * 8.0);
+    EXPECT_DOUBLE_EQ(resting.disks()[k].x, riders[k].x + up * 8.0);
+  }
+}
+
+TEST(Boundaries, GridFollowsThePistonWhenItsSpeedChanges) {
+  // A grid built in the frame of a fast piston must not be left ahead of a slower one (the
+  // disks between the two would be outside it): set_piston_speed rebuilds it in the new frame.
+  const Config cfg = gas_config(600, 0.05, false, 4.0);
+  auto sim = make_simulation(cfg, 4);
+  sim->run_until(1.0);
+  const double lx = sim->boundaries().lx;
+  sim->set_piston_speed(3.0);
+  sim->regrid_profile(4 * sim->diameter());
+  sim->run_until(sim->time() + 0.1 * lx / 3.0);
+  ASSERT_EQ(sim->audit(), 0u);
+  sim->set_piston_speed(0.5);
+  EXPECT_EQ(sim->grid_speed(), 0.5);
+  EXPECT_DOUBLE_EQ(sim->grid_origin(), sim->piston_position());
+  sim->run_until(sim->time() + 0.2 * lx);
+  EXPECT_EQ(sim->audit(), 0u);
+  for (const auto& a : sim->disks())
+    ASSERT_GE(a.x, sim->piston_position() + 0.5 * sim->diameter() * (1 - 1e-9));
+}
+
 TEST(Boundaries, PistonCompressedGasEnergyBalanceAndNoOverlaps) {
   // An elastic gas pushed by the piston: the kinetic energy gained equals the piston work
   // exactly (no dissipation), no disk passes the piston or another disk, also across regrids
