@@ -24,7 +24,7 @@ EngineState Simulation::save_state() const {
     s.kin[4 * k + 1] = a.y0;
     s.kin[4 * k + 2] = a.vx;
     s.kin[4 * k + 3] = a.vy;
-    s.count[k] = ev_[k].count;
+    s.count[k] = ev_[k].changed;
     s.cell[k] = ev_[k].cell;
     s.orig[k] = orig_[k];
   }

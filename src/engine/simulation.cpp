@@ -62,6 +62,8 @@ Simulation::Simulation(std::vector<Disk> disks, double diameter, const Boundarie
 
 void Simulation::place_in_grid() {
   grid_.reset_membership(kin_.size());
+  for (Ev& e : ev_) e.changed = 0;  // predict_all below makes every prediction afresh
+  stamp_ = 0;
   for (std::int32_t i = 0; i < static_cast<std::int32_t>(kin_.size()); ++i) {
     const Kin& a = kin_[i];
     ev_[i].cell = grid_.locate(grid_x_at(a), y_at(a));
@@ -214,7 +216,9 @@ void Simulation::scan(std::int32_t i, std::int32_t base_cell, std::span<const Ce
     case 4: n = gather<16>(base_cell, images); break;
     default: n = gather_any(base_cell, images); break;
   }
-  // Pad to a whole number of vector lanes with the disk itself (masked out by j != i).
+  // Pad to a whole number of vector lanes with the disk itself. The disk never hits itself
+  // (nor any image of itself): zero relative velocity makes b = r.g exactly 0, and only b < 0
+  // approaches, so no lane needs a self mask.
   for (std::size_t k = 0; k < 4; ++k) {
     cand_[n + k] = i;
     cand_img_[n + k] = 0;
@@ -232,7 +236,7 @@ void Simulation::scan(std::int32_t i, std::int32_t base_cell, std::span<const Ce
     const std::int32_t partner = cand_[found];
     e.pair_time = best;
     e.partner = partner;
-    e.partner_count = ev_[partner].count;
+    e.predicted = stamp_;
   }
 }
 
@@ -295,7 +299,6 @@ std::size_t Simulation::earliest(std::int32_t i, std::size_t n, const CellGrid::
   const __m128d never = _mm_set1_pd(kNever);
   const __m128d ax0 = _mm_set1_pd(a.x0), ay0 = _mm_set1_pd(a.y0);
   const __m128d avx = _mm_set1_pd(a.vx), avy = _mm_set1_pd(a.vy);
-  const __m128i self = _mm_set1_epi32(i);
   __m128d lane_best = never;
   __m128i lane_k = _mm_set1_epi64x(-1);
   for (std::size_t k = 0; k < n; k += 2) {
@@ -317,9 +320,7 @@ std::size_t Simulation::earliest(std::int32_t i, std::size_t n, const CellGrid::
     const __m128d c = _mm_sub_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), s2);
     const __m128d v2 = _mm_add_pd(_mm_mul_pd(dvx, dvx), _mm_mul_pd(dvy, dvy));
     const __m128d disc = _mm_sub_pd(_mm_mul_pd(bdot, bdot), _mm_mul_pd(v2, c));
-    const __m128i ids = _mm_set_epi32(j1, j1, j0, j0);
-    const __m128d not_self = _mm_castsi128_pd(_mm_xor_si128(_mm_cmpeq_epi32(ids, self), _mm_set1_epi32(-1)));
-    const __m128d hit = _mm_and_pd(_mm_and_pd(_mm_cmplt_pd(bdot, zero), _mm_cmpgt_pd(disc, zero)), not_self);
+    const __m128d hit = _mm_and_pd(_mm_cmplt_pd(bdot, zero), _mm_cmpgt_pd(disc, zero));
     // No approaching hit in either lane: both would be +inf, skip the root (exact).
     if (_mm_movemask_pd(hit) == 0) continue;
     const __m128d root = _mm_add_pd(
@@ -354,7 +355,7 @@ std::size_t Simulation::earliest(std::int32_t i, std::size_t n, const CellGrid::
     const double dx = ((a.x0 - im.sx) - b.x0) + dvx * now_;
     const double dy = ((a.y0 - im.sy) - b.y0) + dvy * now_;
     const double bdot = dx * dvx + dy * dvy;
-    if (bdot >= 0.0 || j == i) continue;
+    if (bdot >= 0.0) continue;
     const double c = dx * dx + dy * dy - sigma2_;
     const double v2 = dvx * dvx + dvy * dvy;
     const double disc = bdot * bdot - v2 * c;
@@ -394,10 +395,8 @@ std::size_t Simulation::earliest(std::int32_t i, std::size_t n, const CellGrid::
     const __m256d c = _mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), s2); \
     const __m256d v2 = _mm256_add_pd(_mm256_mul_pd(dvx, dvx), _mm256_mul_pd(dvy, dvy)); \
     const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(bdot, bdot), _mm256_mul_pd(v2, c)); \
-    const __m256i ids = _mm256_set_epi64x(j3, j2, j1, j0); \
-    const __m256d self_mask = _mm256_castsi256_pd(_mm256_cmpeq_epi64(ids, self)); \
-    const __m256d hit = _mm256_andnot_pd( \
-        self_mask, _mm256_and_pd(_mm256_cmp_pd(bdot, zero, _CMP_LT_OQ), _mm256_cmp_pd(disc, zero, _CMP_GT_OQ))); \
+    const __m256d hit = \
+        _mm256_and_pd(_mm256_cmp_pd(bdot, zero, _CMP_LT_OQ), _mm256_cmp_pd(disc, zero, _CMP_GT_OQ)); \
     const __m256i kcur = kk; \
     kk = _mm256_add_epi64(kk, four); \
     /* Most groups of four hold no approaching hit: their lanes would all be +inf, so skipping \
@@ -425,7 +424,6 @@ __attribute__((target("avx2"))) std::size_t Simulation::earliest_avx2(
   const __m256d never = _mm256_set1_pd(kNever);
   const __m256d ax0 = _mm256_set1_pd(a.x0), ay0 = _mm256_set1_pd(a.y0);
   const __m256d avx = _mm256_set1_pd(a.vx), avy = _mm256_set1_pd(a.vy);
-  const __m256i self = _mm256_set1_epi64x(i);
   __m256d lane_best = never;
   __m256i lane_k = _mm256_set1_epi64x(-1);
   __m256i kk = _mm256_set_epi64x(3, 2, 1, 0);
@@ -520,7 +518,7 @@ void Simulation::predict(std::int32_t i) {
   Ev& e = ev_[i];
   e.pair_time = kNever;
   e.partner = -1;
-  e.partner_count = 0;
+  e.predicted = 0;
   const std::int32_t cell = e.cell;
   const CellGrid::CellClass& k = grid_.cell_class(cell);
   scan(i, cell, grid_.images(k), k.shifted & 1u);
@@ -564,6 +562,7 @@ void Simulation::schedule(std::int32_t i) {
 
 void Simulation::predict_all() {
   const auto n = static_cast<std::int32_t>(kin_.size());
+  ++stamp_;  // after every change so far, before every later one
   // First pass on a provisional queue to learn the event times, then size the calendar. The
   // provisional width is tiny: every event lands in the overflow list, O(1) each.
   queue_.reset(kin_.size(), now_, 1e-300);
@@ -592,7 +591,7 @@ void Simulation::execute_pair(const Rule& rule, std::int32_t i) {
   Ev& ea = ev_[i];
   const std::int32_t j = ea.partner;
   Ev& eb = ev_[j];
-  if (eb.count != ea.partner_count) {  // the partner changed course since: stale
+  if (eb.changed > ea.predicted) {  // the partner changed course since: stale
     ++counters_.stale_events;
     predict(i);
     return;
@@ -654,8 +653,7 @@ void Simulation::execute_pair(const Rule& rule, std::int32_t i) {
                           im.activated, lost, impulse, orig_[i], orig_[j]});
     }
   }
-  ++ea.count;
-  ++eb.count;
+  ea.changed = eb.changed = stamp_;
   predict(i);
   predict(j);
 }
@@ -676,7 +674,7 @@ void Simulation::execute_wall(std::int32_t i, int face) {
     ++counters_.wall_collisions;
   }
   set_velocity(a, x, y, vx, vy);
-  ++ev_[i].count;
+  ev_[i].changed = stamp_;
   predict(i);
 }
 
@@ -700,7 +698,7 @@ void Simulation::execute_crossing(std::int32_t i, int face) {
   grid_.insert(i, next);
   e.cell = next;
   ++counters_.cell_crossings;
-  if (e.partner >= 0 && ev_[e.partner].count != e.partner_count) {
+  if (e.partner >= 0 && ev_[e.partner].changed > e.predicted) {
     predict(i);  // the cached pair is stale: start over
     return;
   }
@@ -756,6 +754,7 @@ void Simulation::loop(const Rule& rule, double t_end, std::span<SystemEvent* con
         }
         now_ = t;
         ++counters_.events;
+        ++stamp_;
         const std::uint8_t p = ev_[i].pending;
         switch (p & 3u) {
           case kPair: execute_pair(rule, i); break;
@@ -764,6 +763,7 @@ void Simulation::loop(const Rule& rule, double t_end, std::span<SystemEvent* con
           default: queue_.update(i, kNever); break;
         }
         if (++events_total_ >= next_resort_) resort();
+        if (stamp_ >= stamp_refresh_) refresh_stamps();
       }
       if (t_rebase >= t_stop_local) break;
       const double t = queue_.top_time();
@@ -794,7 +794,7 @@ void Simulation::sync() {
   for (std::size_t k = 0; k < kin_.size(); ++k) {
     const Kin& a = kin_[k];
     const Ev& e = ev_[k];
-    disks_[orig_[k]] = Disk{x_at(a), y_at(a), a.vx, a.vy, now_, e.count, e.cell};
+    disks_[orig_[k]] = Disk{x_at(a), y_at(a), a.vx, a.vy, now_, e.changed, e.cell};
   }
 }
 
@@ -815,6 +815,14 @@ void Simulation::rebase() {
   queue_.shift(shift);
   origin_ += shift;
   now_ = 0.0;
+}
+
+// Every prediction afresh with the stamps restarted (a deterministic point: the stamp count
+// alone decides when), so stamp differences never wrap.
+void Simulation::refresh_stamps() {
+  for (Ev& e : ev_) e.changed = 0;
+  stamp_ = 0;
+  predict_all();
 }
 
 void Simulation::set_piston_speed(double u) {

@@ -7,7 +7,8 @@
 //   system (sampling, regrid, halt, ...)   SystemEvent::next_time / SystemEvent::execute
 // Disks are never advanced: each stores its position extrapolated to engine time 0, so its
 // position at time t is x0 + v t (a velocity change re-anchors x0). Stale pair events are
-// dropped lazily by per-disk event counters. The clock is rebased every 16 tau1 (at fixed marks,
+// dropped lazily by event stamps: a pair prediction is stale once its partner's velocity has
+// changed after it. The clock is rebased every 16 tau1 (at fixed marks,
 // never at system events) so |v t| stays small and long runs keep precision.
 //
 // Performance (see bench/bench_engine.cpp): the pair test is vectorised (SSE2 always, AVX2 when
@@ -18,6 +19,7 @@
 // large systems prefetch the coming events' data in three stages (records, cells, candidates).
 //
 // Units: lengths lambda1, speeds u_rms1, times tau1, unit mass.
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -35,7 +37,7 @@ namespace hardshock {
 struct Disk {
   double x, y, vx, vy;  ///< position at time t, velocity
   double t;             ///< local time of this disk (engine clock)
-  std::uint32_t count;  ///< bumped at every velocity change: invalidates predictions
+  std::uint32_t count;  ///< event stamp of the last velocity change (0 right after a grid rebuild)
   std::int32_t cell;
 };
 
@@ -159,6 +161,11 @@ class Simulation {
   EngineState save_state() const;
   void load_state(const EngineState& s);
 
+  /// Stamps restart (with every prediction made afresh) when they reach this many events; a
+  /// smaller period than the default 2^30 is for tests of that restart.
+  static constexpr std::uint32_t kStampRefresh = 1u << 30;
+  void set_stamp_refresh(std::uint32_t events) { stamp_refresh_ = std::max<std::uint32_t>(2, events); }
+
   /// Inelastic collapse guard: stop if a single disk takes part in more than this many
   /// collisions within one mean event interval (0 = off).
   struct CollapseError : std::runtime_error { using std::runtime_error::runtime_error; };
@@ -176,8 +183,11 @@ class Simulation {
   struct alignas(32) Ev {
     double pair_time;             // earliest known disk-disk collision (engine clock), or kNever
     std::int32_t partner;         // its partner (internal index), -1 if none
-    std::uint32_t partner_count;  // the partner's count when predicted
-    std::uint32_t count;          // bumped at every velocity change: invalidates predictions
+    // Stamps (stamp_ below) instead of per-disk counters: checking a prediction needs the
+    // partner's record then, but making one never reads the partner's bookkeeping (a cache
+    // miss per prediction with counters).
+    std::uint32_t predicted;  // stamp when the pair was predicted: stale if partner.changed > it
+    std::uint32_t changed;    // stamp of the last velocity change
     std::int32_t cell;
     std::uint8_t pending;         // the queued event: kind in bits 0-1, face in bits 2-3
   };
@@ -251,6 +261,12 @@ class Simulation {
   double origin_ = 0.0;  // absolute time of engine clock zero
   std::uint64_t next_resort_ = 0;  // events_total_ at the next spatial re-sort
   std::uint64_t events_total_ = 0; // events since construction (not reset with the counters)
+  // Event stamp: +1 at every event and every predict_all, so within one stamp all velocity
+  // changes precede all predictions. Reset at every grid rebuild (with every `changed`), and
+  // whenever it reaches kStampRefresh, so it never wraps.
+  std::uint32_t stamp_ = 0;
+  std::uint32_t stamp_refresh_ = kStampRefresh;
+  void refresh_stamps();
   // The last grid rebuild, for save_state: regrid_profile's bin (0: uniform), and the event
   // count and clock then.
   double rebuilt_bin_ = 0.0;

@@ -617,10 +617,14 @@ TEST(BruteForce, CollisionSequenceMatchesAnIndependentReference) {
     const auto start = expanding_block(su.nx, su.ny, su.spacing, d, 21);
     const auto ref = brute_force(start, d, su.box, su.t_end);
     ASSERT_GT(ref.size(), 200u) << su.name;
-    enum Grid { kOneBigCell, kFine, kSlabs };
-    for (const Grid grid : {kOneBigCell, kFine, kSlabs}) {
+    // kFineRestamped: the event stamps restart every 7 events (every prediction made afresh),
+    // as they do every 2^30 events in a long run, so stale-event detection across a restart
+    // is checked against the reference too.
+    enum Grid { kOneBigCell, kFine, kSlabs, kFineRestamped };
+    for (const Grid grid : {kOneBigCell, kFine, kSlabs, kFineRestamped}) {
       SCOPED_TRACE(std::string(su.name) + ", grid " + std::to_string(grid));
       Simulation sim(start, d, su.box, ElasticRule{}, grid == kOneBigCell ? 1e3 : 0.2);
+      if (grid == kFineRestamped) sim.set_stamp_refresh(7);
       if (grid == kSlabs) {
         sim.regrid_profile(1.0);
         ASSERT_GT(sim.grid().slabs().size(), 1u);
