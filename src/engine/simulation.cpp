@@ -208,12 +208,19 @@ void Simulation::scan(std::int32_t i, std::int32_t base_cell, std::span<const Ce
     cand_.resize(need);
     cand_img_.resize(need);
   }
+  // Only kernels that apply periodic shifts read the image tags (the AVX2 one without shifts
+  // does not).
+  const bool tags = shifted || !use_avx2_;
   std::size_t n;
-  switch (lc) {
-    case 1: n = gather<2>(base_cell, images); break;
-    case 2: n = gather<4>(base_cell, images); break;
-    case 3: n = gather<8>(base_cell, images); break;
-    case 4: n = gather<16>(base_cell, images); break;
+  switch (lc * 2 + (tags ? 1 : 0)) {
+    case 2: n = gather<2, false>(base_cell, images); break;
+    case 3: n = gather<2, true>(base_cell, images); break;
+    case 4: n = gather<4, false>(base_cell, images); break;
+    case 5: n = gather<4, true>(base_cell, images); break;
+    case 6: n = gather<8, false>(base_cell, images); break;
+    case 7: n = gather<8, true>(base_cell, images); break;
+    case 8: n = gather<16, false>(base_cell, images); break;
+    case 9: n = gather<16, true>(base_cell, images); break;
     default: n = gather_any(base_cell, images); break;
   }
   // Pad to a whole number of vector lanes with the disk itself. The disk never hits itself
@@ -240,7 +247,7 @@ void Simulation::scan(std::int32_t i, std::int32_t base_cell, std::span<const Ce
   }
 }
 
-template <std::size_t K>
+template <std::size_t K, bool kTags>
 std::size_t Simulation::gather(std::int32_t base_cell, std::span<const CellGrid::Image> images) {
   std::int32_t* const cand = cand_.data();
   std::uint16_t* const cimg = cand_img_.data();
@@ -256,10 +263,12 @@ std::size_t Simulation::gather(std::int32_t base_cell, std::span<const CellGrid:
     const std::size_t cnt = count[c];
     std::memcpy(cand + n, blk, kCopy * sizeof(std::int32_t));
     const auto tag = static_cast<std::uint16_t>(m);
-    for (std::size_t k = 0; k < kCopy; ++k) cimg[n + k] = tag;
+    if (kTags)
+      for (std::size_t k = 0; k < kCopy; ++k) cimg[n + k] = tag;
     if (K > kCopy && cnt > kCopy) {
       std::memcpy(cand + n + kCopy, blk + kCopy, (K - kCopy) * sizeof(std::int32_t));
-      for (std::size_t k = kCopy; k < K; ++k) cimg[n + k] = tag;
+      if (kTags)
+        for (std::size_t k = kCopy; k < K; ++k) cimg[n + k] = tag;
     }
     n += cnt;
   }

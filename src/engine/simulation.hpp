@@ -223,7 +223,8 @@ class Simulation {
   void wall_time(const Kin& a, double& t, int& face) const;
   void scan(std::int32_t i, std::int32_t base_cell, std::span<const CellGrid::Image> images,
             bool shifted);
-  template <std::size_t K> std::size_t gather(std::int32_t base_cell, std::span<const CellGrid::Image> images);
+  template <std::size_t K, bool kTags>
+  std::size_t gather(std::int32_t base_cell, std::span<const CellGrid::Image> images);
   std::size_t gather_any(std::int32_t base_cell, std::span<const CellGrid::Image> images);
   std::size_t earliest(std::int32_t i, std::size_t n, const CellGrid::Image* img, double& best) const;
   std::size_t earliest_avx2(std::int32_t i, std::size_t n, const CellGrid::Image* img, bool shifted,
