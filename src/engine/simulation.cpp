@@ -473,54 +473,68 @@ std::size_t Simulation::earliest_avx2(std::int32_t i, std::size_t n, const CellG
 // the cells a crossing leaves and enters, and the partner's records for a pair event.
 // The third stage of the pipeline: the records of the disks in the neighbourhood of j, whose
 // slot blocks prefetch_neighbourhood fetched an event earlier (so reading them does not stall).
-void Simulation::prefetch_candidates(std::int32_t j) const {
-  const Ev& e = ev_[j];
-  const CellGrid::CellClass& k = grid_.cell_class(e.cell);
-  const int kind = e.pending & 3u;
-  const std::span<const CellGrid::Image> images =
-      kind == kCross ? grid_.fresh_images(k, e.pending >> 2) : grid_.images(k);
+void Simulation::prefetch_cells(std::int32_t cell, std::span<const CellGrid::Image> images) const {
   const std::int32_t* const slots = grid_.slot_data();
   const std::uint16_t* const count = grid_.count_data();
   const int lc = grid_.log_capacity();
-  const std::int32_t base = e.cell;  // fresh_images are relative to the cell being left, as in scan
   for (const CellGrid::Image& im : images) {
-    const std::int32_t c = base + im.delta;
+    const std::int32_t c = cell + im.delta;
+    prefetch(count + c);
+    prefetch(slots + (static_cast<std::size_t>(c) << lc));
+  }
+}
+
+void Simulation::prefetch_members(std::int32_t cell, std::span<const CellGrid::Image> images) const {
+  const std::int32_t* const slots = grid_.slot_data();
+  const std::uint16_t* const count = grid_.count_data();
+  const int lc = grid_.log_capacity();
+  for (const CellGrid::Image& im : images) {
+    const std::int32_t c = cell + im.delta;
     const std::int32_t* blk = slots + (static_cast<std::size_t>(c) << lc);
     const std::size_t n = std::min<std::size_t>(count[c], std::size_t{1} << lc);
     for (std::size_t q = 0; q < n; ++q) prefetch(&kin_[blk[q]]);
   }
 }
 
+// The images the coming event of disk j will scan: the fresh ones of a crossing (relative to
+// the cell being left, as in scan), all of them otherwise.
+std::span<const CellGrid::Image> Simulation::pending_images(const Ev& e) const {
+  const CellGrid::CellClass& k = grid_.cell_class(e.cell);
+  return (e.pending & 3u) == kCross ? grid_.fresh_images(k, e.pending >> 2) : grid_.images(k);
+}
+
+// The prefetch pipeline for an event of disk j a few pops away, one stage per event:
+//   1 (loop)          j's records and queue node
+//   2 neighbourhood   the cells j will scan (for a crossing also the cell entered and j's slot);
+//                     for a pair the partner's records
+//   3 candidates      the records of the disks in j's cells
+// Each stage reads only what an earlier stage fetched, so none of them stalls. (Fetching the
+// partner's cells, candidates and queue neighbours as well, in a fourth stage, measured no
+// faster at N = 10^6.)
 void Simulation::prefetch_neighbourhood(std::int32_t j) const {
   const Ev& e = ev_[j];
-  const CellGrid::CellClass& k = grid_.cell_class(e.cell);
   const int kind = e.pending & 3u;
-  std::span<const CellGrid::Image> images;
-  const std::int32_t* const slots = grid_.slot_data();
-  const std::uint16_t* const count = grid_.count_data();
-  const int lc = grid_.log_capacity();
   if (kind == kCross) {
-    const int face = e.pending >> 2;
-    images = grid_.fresh_images(k, face);
-    const std::int32_t next = e.cell + k.step[face];
-    prefetch(count + e.cell);
+    const CellGrid::CellClass& k = grid_.cell_class(e.cell);
+    const std::int32_t next = e.cell + k.step[e.pending >> 2];
+    const std::int32_t* const slots = grid_.slot_data();
+    const int lc = grid_.log_capacity();
+    prefetch(grid_.count_data() + e.cell);
     prefetch(slots + (static_cast<std::size_t>(e.cell) << lc));
-    prefetch(count + next);
+    prefetch(grid_.count_data() + next);
     prefetch(slots + (static_cast<std::size_t>(next) << lc));
     prefetch(grid_.slot_address(j));
     prefetch(grid_.info_address(next));
-  } else {
-    images = grid_.images(k);
-    if (kind == kPair) {
-      prefetch(&kin_[e.partner]);
-      prefetch(&ev_[e.partner]);
-    }
+  } else if (kind == kPair) {
+    prefetch(&kin_[e.partner]);
+    prefetch(&ev_[e.partner]);
   }
-  for (const CellGrid::Image& im : images) {
-    const std::int32_t c = e.cell + im.delta;
-    prefetch(count + c);
-    prefetch(slots + (static_cast<std::size_t>(c) << lc));
-  }
+  prefetch_cells(e.cell, pending_images(e));
+}
+
+void Simulation::prefetch_candidates(std::int32_t j) const {
+  const Ev& e = ev_[j];
+  prefetch_members(e.cell, pending_images(e));
 }
 
 void Simulation::predict(std::int32_t i) {

@@ -229,6 +229,9 @@ class Simulation {
   std::size_t earliest(std::int32_t i, std::size_t n, const CellGrid::Image* img, double& best) const;
   std::size_t earliest_avx2(std::int32_t i, std::size_t n, const CellGrid::Image* img, bool shifted,
                             double& best) const;
+  std::span<const CellGrid::Image> pending_images(const Ev& e) const;
+  void prefetch_cells(std::int32_t cell, std::span<const CellGrid::Image> images) const;
+  void prefetch_members(std::int32_t cell, std::span<const CellGrid::Image> images) const;
   void prefetch_neighbourhood(std::int32_t j) const;
   void prefetch_candidates(std::int32_t j) const;
   void predict(std::int32_t i);  // full: every neighbour image
