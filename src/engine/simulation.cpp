@@ -62,15 +62,13 @@ Simulation::Simulation(std::vector<Disk> disks, double diameter, const Boundarie
 
 void Simulation::place_in_grid() {
   grid_.reset_membership(kin_.size());
-  for (Ev& e : ev_) e.changed = 0;  // predict_all below makes every prediction afresh
-  stamp_ = 0;
   for (std::int32_t i = 0; i < static_cast<std::int32_t>(kin_.size()); ++i) {
     const Kin& a = kin_[i];
     ev_[i].cell = grid_.locate(grid_x_at(a), y_at(a));
     grid_.insert(i, ev_[i].cell);
   }
   resort();
-  predict_all();
+  refresh_stamps();  // every prediction afresh, the stamps restarted with them
   rebuilt_events_ = events_total_;
   rebuilt_now_ = now_;
   rebuilt_origin_ = origin_;
@@ -469,21 +467,17 @@ std::size_t Simulation::earliest_avx2(std::int32_t i, std::size_t n, const CellG
 }
 #endif
 
-// Prefetches the cells (member counts and slot blocks) the coming event of disk j will scan,
-// the cells a crossing leaves and enters, and the partner's records for a pair event.
-// The third stage of the pipeline: the records of the disks in the neighbourhood of j, whose
-// slot blocks prefetch_neighbourhood fetched an event earlier (so reading them does not stall).
-void Simulation::prefetch_cells(std::int32_t cell, std::span<const CellGrid::Image> images) const {
-  const std::int32_t* const slots = grid_.slot_data();
-  const std::uint16_t* const count = grid_.count_data();
-  const int lc = grid_.log_capacity();
-  for (const CellGrid::Image& im : images) {
-    const std::int32_t c = cell + im.delta;
-    prefetch(count + c);
-    prefetch(slots + (static_cast<std::size_t>(c) << lc));
-  }
+// A cell's member count and slot block.
+void Simulation::prefetch_cell(std::int32_t c) const {
+  prefetch(grid_.count_data() + c);
+  prefetch(grid_.slot_data() + (static_cast<std::size_t>(c) << grid_.log_capacity()));
 }
 
+void Simulation::prefetch_cells(std::int32_t cell, std::span<const CellGrid::Image> images) const {
+  for (const CellGrid::Image& im : images) prefetch_cell(cell + im.delta);
+}
+
+// The records of the members of those cells (their slot blocks must be in cache already).
 void Simulation::prefetch_members(std::int32_t cell, std::span<const CellGrid::Image> images) const {
   const std::int32_t* const slots = grid_.slot_data();
   const std::uint16_t* const count = grid_.count_data();
@@ -496,8 +490,8 @@ void Simulation::prefetch_members(std::int32_t cell, std::span<const CellGrid::I
   }
 }
 
-// The images the coming event of disk j will scan: the fresh ones of a crossing (relative to
-// the cell being left, as in scan), all of them otherwise.
+// The images the pending event of a disk (its record e) will scan: the fresh ones of a crossing
+// (relative to the cell being left, as in scan), all of them otherwise.
 std::span<const CellGrid::Image> Simulation::pending_images(const Ev& e) const {
   const CellGrid::CellClass& k = grid_.cell_class(e.cell);
   return (e.pending & 3u) == kCross ? grid_.fresh_images(k, e.pending >> 2) : grid_.images(k);
@@ -517,12 +511,8 @@ void Simulation::prefetch_neighbourhood(std::int32_t j) const {
   if (kind == kCross) {
     const CellGrid::CellClass& k = grid_.cell_class(e.cell);
     const std::int32_t next = e.cell + k.step[e.pending >> 2];
-    const std::int32_t* const slots = grid_.slot_data();
-    const int lc = grid_.log_capacity();
-    prefetch(grid_.count_data() + e.cell);
-    prefetch(slots + (static_cast<std::size_t>(e.cell) << lc));
-    prefetch(grid_.count_data() + next);
-    prefetch(slots + (static_cast<std::size_t>(next) << lc));
+    prefetch_cell(e.cell);
+    prefetch_cell(next);
     prefetch(grid_.slot_address(j));
     prefetch(grid_.info_address(next));
   } else if (kind == kPair) {

@@ -230,6 +230,7 @@ class Simulation {
   std::size_t earliest_avx2(std::int32_t i, std::size_t n, const CellGrid::Image* img, bool shifted,
                             double& best) const;
   std::span<const CellGrid::Image> pending_images(const Ev& e) const;
+  void prefetch_cell(std::int32_t c) const;
   void prefetch_cells(std::int32_t cell, std::span<const CellGrid::Image> images) const;
   void prefetch_members(std::int32_t cell, std::span<const CellGrid::Image> images) const;
   void prefetch_neighbourhood(std::int32_t j) const;

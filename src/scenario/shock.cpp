@@ -42,6 +42,7 @@ double default_regrid_interval(double up, double eta1) {
   const double gap = theory::elastic_shock(up, eta1).shock_speed - up;  // front speed, piston frame
   return gap > 0 ? kRegridFrontTravel / gap : kRegridFrontTravel / up;
 }
+
 enum { kCount = 0, kDensity = 1, kU = 3, kT = 5 };
 
 /// Calls a function at fixed absolute times (snapshots, grids, regrids).
