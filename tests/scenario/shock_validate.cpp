@@ -3,6 +3,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <string>
+
+#include <unistd.h>
 
 #include "io/atomic_file.hpp"
 #include "io/config.hpp"
@@ -16,7 +19,10 @@ namespace fs = std::filesystem;
 
 nlohmann::json run(Config c, const std::string& tag) {
   c.validate();
-  const fs::path dir = fs::temp_directory_path() / ("hardshock_shock_validate_" + tag);
+  // One directory per test and process: ctest -j runs the parametrized cases side by side, and
+  // a shared directory let one case delete another's outputs mid-run.
+  const fs::path dir = fs::temp_directory_path() /
+                       ("hardshock_shock_validate_" + tag + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   io::OutputDir out(dir);
   RunOptions opt;
@@ -50,7 +56,7 @@ TEST_P(ElasticHugoniot, EndStateAndShockSpeed) {
   c.set("run.duration=" + std::to_string(30.0 / (0.55 * up + 0.7)));
   c.set("run.realizations=8");
   c.set("run.seed=" + std::to_string(static_cast<int>(up) + 11));
-  const auto s = run(c, "elastic");
+  const auto s = run(c, "elastic_up" + std::to_string(static_cast<int>(up)));
   const auto th = theory::elastic_shock(up, 0.012);
   expect_close(s, "shock_speed", th.shock_speed);
   expect_close(s, "post_shock_density_ratio", th.density_ratio);
