@@ -17,6 +17,35 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// A real or integer key: its range as named bounds (closed unless marked open).
+struct RealRange {
+  double min, max;
+  bool min_open = false, max_open = false;
+};
+KeySpec ranged_key(KeyType type, std::string name, std::string default_value, RealRange r,
+                   std::string unit, std::string help) {
+  return KeySpec{.name = std::move(name),
+                 .type = type,
+                 .default_value = std::move(default_value),
+                 .min = r.min,
+                 .max = r.max,
+                 .min_open = r.min_open,
+                 .max_open = r.max_open,
+                 .choices = {},
+                 .unit = std::move(unit),
+                 .help = std::move(help)};
+}
+KeySpec real_key(std::string name, std::string default_value, RealRange r, std::string unit,
+                 std::string help) {
+  return ranged_key(KeyType::Real, std::move(name), std::move(default_value), r, std::move(unit),
+                    std::move(help));
+}
+KeySpec integer_key(std::string name, std::string default_value, RealRange r, std::string unit,
+                    std::string help) {
+  return ranged_key(KeyType::Integer, std::move(name), std::move(default_value), r, std::move(unit),
+                    std::move(help));
+}
+
 /// A string key without a unit or fixed choices (add them to .choices after).
 KeySpec string_key(std::string name, std::string default_value, std::string help) {
   return {.name = std::move(name),
@@ -46,27 +75,12 @@ std::vector<KeySpec> build_schema() {
        "-",
        "what to simulate: an equilibrium gas, the piston-driven shock, or homogeneous cooling"});
   // 2e7 disks take ~5 GB; beyond that a run does not fit this class of machine.
-  add({"system.n", K::Integer, "30000", 1, 2e7, false, false, {}, "-", "number of disks N"});
-  add({"system.packing_fraction",
-       K::Real,
-       "0.012",
-       0,
-       0.75,
-       true,
-       false,
-       {},
-       "-",
-       "initial packing fraction eta1 = N pi d^2 / (4 Lx Ly)"});
-  add({"system.aspect_ratio",
-       K::Real,
-       "10.052325581395349",
-       0,
-       1e6,
-       true,
-       false,
-       {},
-       "-",
-       "box aspect ratio Lx/Ly (the paper: 172.9 x 17.2)"});
+  add(integer_key("system.n", "30000", {.min = 1, .max = 2e7}, "-", "number of disks N"));
+  add(real_key("system.packing_fraction", "0.012", {.min = 0, .max = 0.75, .min_open = true}, "-",
+               "initial packing fraction eta1 = N pi d^2 / (4 Lx Ly)"));
+  add(real_key("system.aspect_ratio", "10.052325581395349",
+               {.min = 0, .max = 1e6, .min_open = true}, "-",
+               "box aspect ratio Lx/Ly (the paper: 172.9 x 17.2)"));
   // The collision models and their parameters come from their one home,
   // physics/collision_models.cpp.
   {
@@ -108,122 +122,35 @@ std::vector<KeySpec> build_schema() {
        {"wall", "periodic"},
        "-",
        "y boundaries (side walls)"});
-  add({"piston.speed",
-       K::Real,
-       "20.0",
-       0,
-       1e6,
-       false,
-       false,
-       {},
-       "u_rms1",
-       "piston speed u_p along +x (shock scenario)"});
+  add(real_key("piston.speed", "20.0", {.min = 0, .max = 1e6}, "u_rms1",
+               "piston speed u_p along +x (shock scenario)"));
   // 15 tau1: the lattice start's equal speeds (kurtosis 1) reach a Maxwellian (kurtosis 2) to
   // within 0.3% (N = 30,000, eta 0.012, 4 realizations: 1.815 after 5 tau1, 1.975 after 10,
   // 1.995 +- 0.004 after 15, 1.994 after 20). summary.json reports thermalized_velocity_kurtosis.
-  add({"run.thermalize",
-       K::Real,
-       "15.0",
-       0,
-       1e9,
-       false,
-       false,
-       {},
-       "tau1",
-       "thermalization time before anything is measured (piston at rest; 15 tau1 bring the "
-       "velocity kurtosis to its Maxwellian value 2 within 0.5%)"});
-  add({"run.duration",
-       K::Real,
-       "10.0",
-       0,
-       1e12,
-       true,
-       false,
-       {},
-       "tau1",
-       "measured time after thermalization"});
-  add({"run.piston_displacement",
-       K::Real,
-       "156.0",
-       0,
-       1e12,
-       false,
-       false,
-       {},
-       "lambda1",
-       "shock scenario: stop when the piston has moved this far (0: use run.duration)"});
-  add({"run.stop_front_fraction",
-       K::Real,
-       "0.0",
-       0,
-       1,
-       false,
-       true,
-       {},
-       "-",
-       "shock scenario: stop early once the shock front passes this fraction of Lx (0: never)"});
-  add({"run.seed",
-       K::Integer,
-       "1",
-       0,
-       9.2e18,
-       false,
-       false,
-       {},
-       "-",
-       "base random seed; realization k uses a seed derived from it and k"});
-  add({"run.realizations",
-       K::Integer,
-       "1",
-       1,
-       1e7,
-       false,
-       false,
-       {},
-       "-",
-       "independent realizations in the ensemble"});
-  add({"run.checkpoint_interval",
-       K::Real,
-       "0.0",
-       0,
-       1e9,
-       false,
-       false,
-       {},
-       "s (wall)",
-       "checkpoint: save each realization in progress at its first regrid this long after "
-       "its last save, and every finished one, in DIR/checkpoint/ (0: never; continue with "
-       "run --resume DIR)"});
-  add({"sampling.interval",
-       K::Real,
-       "0.05",
-       0,
-       1e9,
-       true,
-       false,
-       {},
-       "tau1",
-       "time between samples of the coarse-grained fields"});
-  add({"sampling.strip_width",
-       K::Real,
-       "0.5",
-       0,
-       1e9,
-       true,
-       false,
-       {},
-       "lambda1",
-       "width of the strips parallel to the piston"});
-  add({"sampling.grid_cell",
-       K::Real,
-       "0.5",
-       0,
-       1e9,
-       true,
-       false,
-       {},
-       "lambda1",
-       "cell size of the 2D coarse-grained density/velocity grid"});
+  add(real_key("run.thermalize", "15.0", {.min = 0, .max = 1e9}, "tau1",
+               "thermalization time before anything is measured (piston at rest; 15 tau1 bring the "
+               "velocity kurtosis to its Maxwellian value 2 within 0.5%)"));
+  add(real_key("run.duration", "10.0", {.min = 0, .max = 1e12, .min_open = true}, "tau1",
+               "measured time after thermalization"));
+  add(real_key("run.piston_displacement", "156.0", {.min = 0, .max = 1e12}, "lambda1",
+               "shock scenario: stop when the piston has moved this far (0: use run.duration)"));
+  add(real_key(
+      "run.stop_front_fraction", "0.0", {.min = 0, .max = 1, .max_open = true}, "-",
+      "shock scenario: stop early once the shock front passes this fraction of Lx (0: never)"));
+  add(integer_key("run.seed", "1", {.min = 0, .max = 9.2e18}, "-",
+                  "base random seed; realization k uses a seed derived from it and k"));
+  add(integer_key("run.realizations", "1", {.min = 1, .max = 1e7}, "-",
+                  "independent realizations in the ensemble"));
+  add(real_key("run.checkpoint_interval", "0.0", {.min = 0, .max = 1e9}, "s (wall)",
+               "checkpoint: save each realization in progress at its first regrid this long after "
+               "its last save, and every finished one, in DIR/checkpoint/ (0: never; continue with "
+               "run --resume DIR)"));
+  add(real_key("sampling.interval", "0.05", {.min = 0, .max = 1e9, .min_open = true}, "tau1",
+               "time between samples of the coarse-grained fields"));
+  add(real_key("sampling.strip_width", "0.5", {.min = 0, .max = 1e9, .min_open = true}, "lambda1",
+               "width of the strips parallel to the piston"));
+  add(real_key("sampling.grid_cell", "0.5", {.min = 0, .max = 1e9, .min_open = true}, "lambda1",
+               "cell size of the 2D coarse-grained density/velocity grid"));
   add({"sampling.grid_times",
        K::RealList,
        "[]",
@@ -244,171 +171,70 @@ std::vector<KeySpec> build_schema() {
        {},
        "tau1",
        "times (after thermalization) of the particle snapshots"});
-  add({"sampling.snapshot_realizations",
-       K::Integer,
-       "1",
-       0,
-       1e7,
-       false,
-       false,
-       {},
-       "-",
-       "particle snapshots are written for this many first realizations"});
+  add(integer_key("sampling.snapshot_realizations", "1", {.min = 0, .max = 1e7}, "-",
+                  "particle snapshots are written for this many first realizations"));
   // Observables (observe/registry.cpp); one table, so after every sampling.* key.
   add(string_key("observe.list", "\"default\"",
                  "observables to run (observe/registry.cpp), comma-separated: \"default\" = the "
                  "scenario's own, \"none\", or names, e.g. \"pair_correlation, "
                  "velocity_distribution\""));
-  add({.name = "observe.pair_correlation.r_max",
-       .type = K::Real,
-       .default_value = "4.0",
-       .min = 1,
-       .max = 1e6,
-       .min_open = true,
-       .max_open = false,
-       .choices = {},
-       .unit = "d",
-       .help = "pair_correlation: g(r) from contact out to this distance, in disk diameters "
-               "(at most half the shortest periodic side)"});
-  add({.name = "observe.pair_correlation.bin_width",
-       .type = K::Real,
-       .default_value = "0.02",
-       .min = 0,
-       .max = 1,
-       .min_open = true,
-       .max_open = false,
-       .choices = {},
-       .unit = "d",
-       .help = "pair_correlation: width of the g(r) bins, in disk diameters (the contact value "
-               "is fit through the first 5)"});
-  add({.name = "observe.pair_correlation.interval",
-       .type = K::Real,
-       .default_value = "2.0",
-       .min = 0,
-       .max = 1e9,
-       .min_open = false,
-       .max_open = false,
-       .choices = {},
-       .unit = "tau1",
-       .help = "pair_correlation: time between samples of g(r) (a sample costs about as much "
+  add(real_key("observe.pair_correlation.r_max", "4.0", {.min = 1, .max = 1e6, .min_open = true},
+               "d",
+               "pair_correlation: g(r) from contact out to this distance, in disk diameters "
+               "(at most half the shortest periodic side)"));
+  add(real_key("observe.pair_correlation.bin_width", "0.02", {.min = 0, .max = 1, .min_open = true},
+               "d",
+               "pair_correlation: width of the g(r) bins, in disk diameters (the contact value "
+               "is fit through the first 5)"));
+  add(real_key("observe.pair_correlation.interval", "2.0", {.min = 0, .max = 1e9}, "tau1",
+               "pair_correlation: time between samples of g(r) (a sample costs about as much "
                "CPU as 0.7 tau1 of the dynamics at eta 0.4, so the default adds about a third; 0: "
-               "sampling.interval)"});
-  add({.name = "observe.velocity_distribution.c_max",
-       .type = K::Real,
-       .default_value = "4.0",
-       .min = 0,
-       .max = 100,
-       .min_open = true,
-       .max_open = false,
-       .choices = {},
-       .unit = "v_T",
-       .help = "velocity_distribution: histograms of c_x over [-c_max, c_max) and of the speed "
-               "over [0, c_max), in thermal speeds v_T = sqrt(2 T)"});
-  add({.name = "observe.velocity_distribution.bin_width",
-       .type = K::Real,
-       .default_value = "0.05",
-       .min = 0,
-       .max = 10,
-       .min_open = true,
-       .max_open = false,
-       .choices = {},
-       .unit = "v_T",
-       .help = "velocity_distribution: bin width (rounded so that whole bins fill [0, c_max))"});
-  add({.name = "observe.velocity_distribution.interval",
-       .type = K::Real,
-       .default_value = "1.0",
-       .min = 0,
-       .max = 1e9,
-       .min_open = false,
-       .max_open = false,
-       .choices = {},
-       .unit = "tau1",
-       .help = "velocity_distribution: time between samples, about one collision time by "
-               "default (0: sampling.interval)"});
-  add({.name = "observe.vorticity.cell",
-       .type = K::Real,
-       .default_value = "0.0",
-       .min = 0,
-       .max = 1e9,
-       .min_open = false,
-       .max_open = false,
-       .choices = {},
-       .unit = "lambda1",
-       .help = "vorticity observable: cell side of its piston-frame grid (0: sampling.grid_cell; "
-               "the side along y is adjusted to tile Ly)"});
-  add({.name = "observe.vorticity.interval",
-       .type = K::Real,
-       .default_value = "0.2",
-       .min = 0,
-       .max = 1e9,
-       .min_open = true,
-       .max_open = false,
-       .choices = {},
-       .unit = "tau1",
-       .help = "vorticity observable: time between its frames (from the piston start)"});
-  add({.name = "observe.vorticity.depth",
-       .type = K::Real,
-       .default_value = "32.0",
-       .min = 0,
-       .max = 1e9,
-       .min_open = false,
-       .max_open = false,
-       .choices = {},
-       .unit = "lambda1",
-       .help = "vorticity observable: extent of its grid from the piston face (0: the whole box); "
-               "memory 360 bytes per cell and frame"});
+               "sampling.interval)"));
+  add(real_key("observe.velocity_distribution.c_max", "4.0",
+               {.min = 0, .max = 100, .min_open = true}, "v_T",
+               "velocity_distribution: histograms of c_x over [-c_max, c_max) and of the speed "
+               "over [0, c_max), in thermal speeds v_T = sqrt(2 T)"));
+  add(real_key("observe.velocity_distribution.bin_width", "0.05",
+               {.min = 0, .max = 10, .min_open = true}, "v_T",
+               "velocity_distribution: bin width (rounded so that whole bins fill [0, c_max))"));
+  add(real_key("observe.velocity_distribution.interval", "1.0", {.min = 0, .max = 1e9}, "tau1",
+               "velocity_distribution: time between samples, about one collision time by "
+               "default (0: sampling.interval)"));
+  add(real_key("observe.vorticity.cell", "0.0", {.min = 0, .max = 1e9}, "lambda1",
+               "vorticity observable: cell side of its piston-frame grid (0: sampling.grid_cell; "
+               "the side along y is adjusted to tile Ly)"));
+  add(real_key("observe.vorticity.interval", "0.2", {.min = 0, .max = 1e9, .min_open = true},
+               "tau1", "vorticity observable: time between its frames (from the piston start)"));
+  add(real_key("observe.vorticity.depth", "32.0", {.min = 0, .max = 1e9}, "lambda1",
+               "vorticity observable: extent of its grid from the piston face (0: the whole box); "
+               "memory 360 bytes per cell and frame"));
+  add(real_key("observe.virial_pressure.strip", "0.0", {.min = 0, .max = 1e9}, "lambda1",
+               "virial_pressure observable: width of its strips (0: sampling.strip_width)"));
+  add(real_key("observe.virial_pressure.interval", "0.2", {.min = 0, .max = 1e9}, "tau1",
+               "virial_pressure observable: time between its frames, each closing the window "
+               "its collisional virial covers (0: sampling.interval)"));
   // Inelastic collapse guard (every scenario) and the cooling scenario's clustering onset.
-  add({.name = "collapse.collisions",
-       .type = K::Integer,
-       .default_value = "1000",
-       .min = 10,
-       .max = 1e9,
-       .unit = "-",
-       .help = "inelastic collapse guard: a run stops (exit 3) when one disk collides more than "
-               "this many times within collapse.window mean free times"});
-  add({.name = "collapse.window",
-       .type = K::Real,
-       .default_value = "1e-06",
-       .min = 0,
-       .max = 1e-2,
-       .min_open = true,
-       .unit = "mean free times",
-       .help = "inelastic collapse guard: the span, as a fraction of the current mean free time "
-               "(1 tau1 outside the cooling scenario), that collapse.collisions must fill"});
-  add({.name = "cooling.clustering_threshold",
-       .type = K::Real,
-       .default_value = "0.05",
-       .min = 0,
-       .max = 1,
-       .min_open = true,
-       .max_open = true,
-       .unit = "-",
-       .help = "cooling scenario: the clustering time is when T departs from the homogeneous "
-               "reference by this relative amount"});
-  add({"neighbour.cell_occupancy",
-       K::Real,
-       "0.0",
-       0,
-       1e3,
-       false,
-       false,
-       {},
-       "disks",
-       "target mean number of disks per neighbour cell, 0: automatic from the local packing "
-       "fraction "
-       "(about 3 at eta 0.012, 1 at 0.1; cells are never smaller than d)"});
-  add({"neighbour.regrid_interval",
-       K::Real,
-       "0.0",
-       0,
-       1e9,
-       false,
-       false,
-       {},
-       "tau1",
-       "rebuild the density-adapted cell grid (it moves with the piston) this often; 0: each time "
-       "the "
-       "elastic-Hugoniot shock front has moved 2 lambda1 ahead of the piston (2/(D-u_p) tau1)"});
+  add(integer_key("collapse.collisions", "1000", {.min = 10, .max = 1e9}, "-",
+                  "inelastic collapse guard: a run stops (exit 3) when one disk collides more than "
+                  "this many times within collapse.window mean free times"));
+  add(real_key("collapse.window", "1e-06", {.min = 0, .max = 1e-2, .min_open = true},
+               "mean free times",
+               "inelastic collapse guard: the span, as a fraction of the current mean free time "
+               "(1 tau1 outside the cooling scenario), that collapse.collisions must fill"));
+  add(real_key("cooling.clustering_threshold", "0.05",
+               {.min = 0, .max = 1, .min_open = true, .max_open = true}, "-",
+               "cooling scenario: the clustering time is when T departs from the homogeneous "
+               "reference by this relative amount"));
+  add(real_key(
+      "neighbour.cell_occupancy", "0.0", {.min = 0, .max = 1e3}, "disks",
+      "target mean number of disks per neighbour cell, 0: automatic from the local packing "
+      "fraction "
+      "(about 3 at eta 0.012, 1 at 0.1; cells are never smaller than d)"));
+  add(real_key(
+      "neighbour.regrid_interval", "0.0", {.min = 0, .max = 1e9}, "tau1",
+      "rebuild the density-adapted cell grid (it moves with the piston) this often; 0: each time "
+      "the "
+      "elastic-Hugoniot shock front has moved 2 lambda1 ahead of the piston (2/(D-u_p) tau1)"));
   // `hardshock hydro` (the continuum model of the piston problem, docs/HYDRO.md); `run` ignores
   // these.
   add({"hydro.model",
@@ -422,26 +248,10 @@ std::vector<KeySpec> build_schema() {
        "-",
        "hardshock hydro: compressible Euler with the Helfand EOS and the activated cooling "
        "source, or Navier-Stokes (plus Enskog viscosity and heat conduction of hard disks)"});
-  add({"hydro.cells_per_lambda",
-       K::Real,
-       "20.0",
-       0,
-       1000,
-       true,
-       false,
-       {},
-       "1/lambda1",
-       "hardshock hydro: finite-volume cells per initial mean free path"});
-  add({"hydro.cfl",
-       K::Real,
-       "0.5",
-       0,
-       1,
-       true,
-       false,
-       {},
-       "-",
-       "hardshock hydro: Courant number of the time step, dt = cfl dx / max(|u| + c)"});
+  add(real_key("hydro.cells_per_lambda", "20.0", {.min = 0, .max = 1000, .min_open = true},
+               "1/lambda1", "hardshock hydro: finite-volume cells per initial mean free path"));
+  add(real_key("hydro.cfl", "0.5", {.min = 0, .max = 1, .min_open = true}, "-",
+               "hardshock hydro: Courant number of the time step, dt = cfl dx / max(|u| + c)"));
   add({"hydro.limiter",
        K::String,
        "\"van-leer\"",

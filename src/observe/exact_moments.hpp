@@ -104,4 +104,40 @@ inline ExactMoments::Raw read_raw_moments(const io::h5::Group& g, const std::str
   return raw;
 }
 
+/// Writes the raw sums of `m` under `prefix` as read_raw_moments reads them, each dataset of
+/// `shape` (the entries' layout), with `units` of one value ("fixed point, 2^-60 <units>");
+/// `entry` names what an entry is in the counts' units ("1 (realizations with this <entry>
+/// defined)").
+inline void write_raw_moments(io::h5::Group& g, const std::string& prefix,
+                              const io::h5::Shape& shape, const ExactMoments& m,
+                              const std::string& units, const io::h5::DatasetOptions& opt,
+                              const std::string& entry) {
+  const ExactMoments::Raw raw = m.raw();
+  const std::string u = "fixed point, 2^-60 " + units;
+  g.create_dataset<std::int64_t>(prefix + "sum_hi", shape, raw.sum_hi, opt)
+      .set_attr("units", u + ", high word");
+  g.create_dataset<std::uint64_t>(prefix + "sum_lo", shape, raw.sum_lo, opt)
+      .set_attr("units", u + ", low word");
+  g.create_dataset<std::int64_t>(prefix + "sum2_hi", shape, raw.sum2_hi, opt)
+      .set_attr("units", u + " squared, high word");
+  g.create_dataset<std::uint64_t>(prefix + "sum2_lo", shape, raw.sum2_lo, opt)
+      .set_attr("units", u + " squared, low word");
+  g.create_dataset<std::int64_t>(prefix + "n", shape, raw.n, opt)
+      .set_attr("units", "1 (realizations with this " + entry + " defined)");
+}
+
+/// The ensemble mean and standard error of every entry of `m` as datasets `name` and
+/// `name`_stderr of `shape` with `units`.
+inline void write_mean_stderr(io::h5::Group& g, const std::string& name, const io::h5::Shape& shape,
+                              const ExactMoments& m, const std::string& units,
+                              const io::h5::DatasetOptions& opt = {}) {
+  std::vector<double> mean(m.size()), se(m.size());
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    mean[i] = m.mean(i);
+    se[i] = m.stderr_of(i);
+  }
+  g.create_dataset<double>(name, shape, mean, opt).set_attr("units", units);
+  g.create_dataset<double>(name + "_stderr", shape, se, opt).set_attr("units", units);
+}
+
 }  // namespace hardshock

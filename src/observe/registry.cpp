@@ -4,6 +4,7 @@
 
 #include "observe/pair_correlation.hpp"
 #include "observe/velocity_distribution.hpp"
+#include "observe/virial_pressure.hpp"
 #include "observe/vorticity.hpp"
 
 namespace hardshock {
@@ -28,6 +29,12 @@ const std::vector<ObservableInfo>& observable_registry() {
        .scenarios = {},
        .allowed = {"shock"},
        .make = make_vorticity},
+      {.name = "virial_pressure",
+       .help = "pressure in strips from the collisional virial, beside the Helfand and "
+               "Kolafa-Rottner EOS pressures of the strip (observe/virial_pressure.hpp)",
+       .scenarios = {},
+       .allowed = {"shock", "equilibrium"},
+       .make = make_virial_pressure},
   };
   return table;
 }

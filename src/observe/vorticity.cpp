@@ -369,37 +369,20 @@ void Vorticity::write_ensemble(io::h5::Group& group) const {
   group.create_dataset<double>("y", {ny}, y).set_attr("units", "lambda1 (cell centres)");
   for (int f = 0; f < kFields; ++f) {
     const ExactMoments& m = sums_[static_cast<std::size_t>(f)];
-    std::vector<double> mean(F * cells), se(F * cells);
-    for (std::size_t i = 0; i < F * cells; ++i) {
-      mean[i] = m.mean(i);
-      se[i] = m.stderr_of(i);
-    }
     const std::string& name = kFieldNames[static_cast<std::size_t>(f)];
-    group.create_dataset<double>(name, {F, ny, nx}, mean, z).set_attr("units", kFieldUnits[f]);
-    group.create_dataset<double>(name + "_stderr", {F, ny, nx}, se, z)
-        .set_attr("units", kFieldUnits[f]);
+    write_mean_stderr(group, name, {F, ny, nx}, m, kFieldUnits[f], z);
     if (f == kOmega2 || f == kB2) {
-      for (auto& v : mean) v = std::sqrt(v);
+      std::vector<double> rms(F * cells);
+      for (std::size_t i = 0; i < F * cells; ++i) rms[i] = std::sqrt(m.mean(i));
       group
           .create_dataset<double>(f == kOmega2 ? "vorticity_rms" : "baroclinic_rms", {F, ny, nx},
-                                  mean, z)
+                                  rms, z)
           .set_attr("units",
                     f == kOmega2 ? "1/tau1 (sqrt of mean omega^2)" : "1/tau1^2 (sqrt of mean B^2)");
     }
     // The exact sums (observe/exact_moments.hpp), so read() restores the ensemble exactly.
-    const ExactMoments::Raw raw = m.raw();
-    const std::string b = "ensemble_state/" + name + "/";
-    const std::string u = std::string("fixed point, 2^-60 ") + kFieldUnits[f];
-    group.create_dataset<std::int64_t>(b + "sum_hi", {F, ny, nx}, raw.sum_hi, z)
-        .set_attr("units", u + ", high word");
-    group.create_dataset<std::uint64_t>(b + "sum_lo", {F, ny, nx}, raw.sum_lo, z)
-        .set_attr("units", u + ", low word");
-    group.create_dataset<std::int64_t>(b + "sum2_hi", {F, ny, nx}, raw.sum2_hi, z)
-        .set_attr("units", u + " squared, high word");
-    group.create_dataset<std::uint64_t>(b + "sum2_lo", {F, ny, nx}, raw.sum2_lo, z)
-        .set_attr("units", u + " squared, low word");
-    group.create_dataset<std::int64_t>(b + "n", {F, ny, nx}, raw.n, z)
-        .set_attr("units", "1 (realizations with this cell defined)");
+    write_raw_moments(group, "ensemble_state/" + name + "/", {F, ny, nx}, m, kFieldUnits[f], z,
+                      "cell");
   }
   group.create_dataset<std::int64_t>("series/index", {R}, index_)
       .set_attr("units", "1 (realization index)");

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# The runs of "Beyond the paper" (issue 15, paper/BEYOND.md): is the instability a property of the
+# gas or of the box? Every run is a grid point of the paper (paper/grid_r*_eps*.toml, Lx = 173.4
+# lambda1, eta1 = 0.012) changed only by --set, so the Ly = 17.25 lambda1 runs of the paper (50
+# realizations, runs/paper) are the first column of the channel-width study:
+#   width:  Ly = 34.5 and 69 lambda1 (N = 60,000 and 120,000 at the same eta1 and Lx) for
+#           u_p/u* = 1.0, 1.5, 2.0, 3.0 and eps = 0.80, 0.95
+#   controls at u_p/u* = 2.0: eps = 1 (elastic, nothing relaxes) and a quasi-1D channel
+#           Ly = 2.0 lambda1 (N = 3,480; no transverse mode of the paper's wavelengths fits)
+# All of them run the vorticity observable (observe/vorticity.hpp) for the mechanism.
+#   paper/run_beyond.sh            the whole study (about 3 h of one core per 10 realizations at
+#                                  Ly = 69; see the README)
+#   REAL_34=4 REAL_69=2 paper/run_beyond.sh   fewer realizations (a quick look)
+# Checkpoints every CKPT wall seconds: a killed run resumes from its checkpoint when rerun.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+HS=${HS:-build/bin/hardshock}
+ROOT=${ROOT:-runs/beyond}
+JOBS=${JOBS:-2}
+CKPT=${CKPT:-300}
+REAL_17=${REAL_17:-20}  # the controls at Ly = 17.25 (and 2.0)
+REAL_34=${REAL_34:-20}
+REAL_69=${REAL_69:-10}  # the widest: fewer, their error bars say so
+ASPECT=10.052325581395349  # the paper's Lx/Ly at N = 30,000 (system.aspect_ratio's default)
+log() { printf '[beyond] %s\n' "$*" >&2; }
+mkdir -p "$ROOT"
+
+run() {  # dir toml realizations [--set ...]
+  local d=$1 toml=$2 n=$3
+  shift 3
+  log "run $d"
+  if [ -f "$ROOT/$d/checkpoint/config.toml" ]; then
+    "$HS" run --resume "$ROOT/$d" --jobs "$JOBS" --progress=lines >/dev/null
+  else
+    "$HS" run "paper/$toml" --out "$ROOT/$d" --skip-if-done --overwrite --jobs "$JOBS" \
+      --progress=lines --set run.realizations="$n" --set run.checkpoint_interval="$CKPT" \
+      --set observe.list=vorticity "$@" >/dev/null
+  fi
+  if [ ! -f "$ROOT/$d/analysis.json" ] || [ "$ROOT/$d/fields.h5" -nt "$ROOT/$d/analysis.json" ] ||
+    [ "$HS" -nt "$ROOT/$d/analysis.json" ]; then
+    "$HS" analyze "$ROOT/$d" >/dev/null
+  fi
+}
+# Lx stays the paper's when N and Ly grow by k and Lx/Ly shrinks by k (Lx Ly = N / n1).
+aspect() { /usr/bin/python3 -c "print(repr($ASPECT * 30000 / $1))"; }
+
+# Controls first (cheap), then the channel widths, narrowest first. The paper's own width is
+# run again at u_p/u* = 2 for the vorticity observable, beside the controls.
+for e in 0.80 0.95; do
+  run "ly17.25/grid_r2.0_eps$e" "grid_r2.0_eps$e.toml" "$REAL_17"
+done
+run control/elastic_r2.0 grid_r2.0_eps0.95.toml "$REAL_17" --set collision.restitution=1.0
+run control/quasi1d_r2.0_eps0.95 grid_r2.0_eps0.95.toml "$REAL_17" --set system.n=3480 \
+  --set system.aspect_ratio="$(aspect 3480)"
+run control/quasi1d_r2.0_eps0.80 grid_r2.0_eps0.80.toml "$REAL_17" --set system.n=3480 \
+  --set system.aspect_ratio="$(aspect 3480)"
+for n in 60000 120000; do
+  if [ "$n" = 60000 ]; then reals=$REAL_34 w=34.5; else reals=$REAL_69 w=69; fi
+  for r in 1.0 1.5 2.0 3.0; do
+    for e in 0.80 0.95; do
+      run "ly$w/grid_r${r}_eps${e}" "grid_r${r}_eps${e}.toml" "$reals" --set system.n=$n \
+        --set system.aspect_ratio="$(aspect $n)"
+    done
+  done
+done
+log "done: $ROOT"
