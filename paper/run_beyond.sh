@@ -5,13 +5,17 @@
 # realizations, runs/paper) are the first column of the channel-width study:
 #   width:  Ly = 34.5 and 69 lambda1 (N = 60,000 and 120,000 at the same eta1 and Lx) for
 #           u_p/u* = 1.0, 1.5, 2.0, 3.0 and eps = 0.80, 0.95
-#   controls at u_p/u* = 2.0: eps = 1 (elastic, nothing relaxes) and a quasi-1D channel
-#           Ly = 2.0 lambda1 (N = 3,480; no transverse mode of the paper's wavelengths fits)
-# All of them run the vorticity observable (observe/vorticity.hpp) for the mechanism.
-#   paper/run_beyond.sh            the whole study (about 3 h of one core per 10 realizations at
-#                                  Ly = 69; see the README)
+#   controls at u_p/u* = 2.0: eps = 1 (elastic, nothing relaxes; x_p = 100 lambda1 so that its
+#           front, D = 1.5 u_p, stays clear of the far wall) and a quasi-1D channel Ly = 2.0
+#           lambda1 (N = 3,480; no transverse mode of the paper's wavelengths fits)
+#   pressure: the Hugoniot sweep (paper/hugoniot.toml) with the virial_pressure observable
+# The shock runs carry the vorticity observable (observe/vorticity.hpp) for the mechanism.
+#   paper/run_beyond.sh            the whole study (what it costs: README, "Beyond the paper")
 #   REAL_34=4 REAL_69=2 paper/run_beyond.sh   fewer realizations (a quick look)
-# Checkpoints every CKPT wall seconds: a killed run resumes from its checkpoint when rerun.
+# Checkpoints every CKPT wall seconds: a killed run resumes from its checkpoint when rerun. A
+# finished run (summary.json, no checkpoint) is kept whatever its realization count: delete its
+# directory to redo it. Then `hardshock reduce runs/beyond paper/results-beyond` and
+# python/beyond_report.py (README) make paper/BEYOND.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 HS=${HS:-build/bin/hardshock}
@@ -19,8 +23,9 @@ ROOT=${ROOT:-runs/beyond}
 JOBS=${JOBS:-2}
 CKPT=${CKPT:-300}
 REAL_17=${REAL_17:-20}  # the controls at Ly = 17.25 (and 2.0)
-REAL_34=${REAL_34:-20}
-REAL_69=${REAL_69:-10}  # the widest: fewer, their error bars say so
+REAL_34=${REAL_34:-12}
+REAL_69=${REAL_69:-6}  # the widest: fewer, their error bars say so
+REAL_P=${REAL_P:-4}    # the pressure sweep, per point
 ASPECT=10.052325581395349  # the paper's Lx/Ly at N = 30,000 (system.aspect_ratio's default)
 log() { printf '[beyond] %s\n' "$*" >&2; }
 mkdir -p "$ROOT"
@@ -28,10 +33,13 @@ mkdir -p "$ROOT"
 run() {  # dir toml realizations [--set ...]
   local d=$1 toml=$2 n=$3
   shift 3
-  log "run $d"
-  if [ -f "$ROOT/$d/checkpoint/config.toml" ]; then
+  if [ -f "$ROOT/$d/summary.json" ] && [ ! -d "$ROOT/$d/checkpoint" ]; then
+    log "kept $d"
+  elif [ -f "$ROOT/$d/checkpoint/config.toml" ]; then
+    log "resume $d"
     "$HS" run --resume "$ROOT/$d" --jobs "$JOBS" --progress=lines >/dev/null
   else
+    log "run $d"
     "$HS" run "paper/$toml" --out "$ROOT/$d" --skip-if-done --overwrite --jobs "$JOBS" \
       --progress=lines --set run.realizations="$n" --set run.checkpoint_interval="$CKPT" \
       --set observe.list=vorticity "$@" >/dev/null
@@ -49,18 +57,28 @@ aspect() { /usr/bin/python3 -c "print(repr($ASPECT * 30000 / $1))"; }
 for e in 0.80 0.95; do
   run "ly17.25/grid_r2.0_eps$e" "grid_r2.0_eps$e.toml" "$REAL_17"
 done
-run control/elastic_r2.0 grid_r2.0_eps0.95.toml "$REAL_17" --set collision.restitution=1.0
+run control/elastic_r2.0_xp100 grid_r2.0_eps0.95.toml "$REAL_17" --set collision.restitution=1.0 \
+  --set run.piston_displacement=100.0 --set observe.vorticity.depth=0
 run control/quasi1d_r2.0_eps0.95 grid_r2.0_eps0.95.toml "$REAL_17" --set system.n=3480 \
   --set system.aspect_ratio="$(aspect 3480)"
 run control/quasi1d_r2.0_eps0.80 grid_r2.0_eps0.80.toml "$REAL_17" --set system.n=3480 \
   --set system.aspect_ratio="$(aspect 3480)"
-for n in 60000 120000; do
-  if [ "$n" = 60000 ]; then reals=$REAL_34 w=34.5; else reals=$REAL_69 w=69; fi
-  for r in 1.0 1.5 2.0 3.0; do
-    for e in 0.80 0.95; do
-      run "ly$w/grid_r${r}_eps${e}" "grid_r${r}_eps${e}.toml" "$reals" --set system.n=$n \
-        --set system.aspect_ratio="$(aspect $n)"
-    done
+if [ ! -f "$ROOT/pressure/hugoniot/sweep.csv" ]; then
+  log "sweep pressure/hugoniot"
+  "$HS" sweep paper/hugoniot.toml --overwrite --vary piston.speed=1,2,3,5,10,15,20,25,30 \
+    --set run.realizations="$REAL_P" --set observe.list=virial_pressure \
+    --out "$ROOT/pressure/hugoniot" --jobs "$JOBS" >/dev/null
+fi
+# The widths; at Ly = 69 the points that decide the questions first (u_p/u* = 2 and 1).
+for r in 1.0 1.5 2.0 3.0; do
+  for e in 0.80 0.95; do
+    run "ly34.5/grid_r${r}_eps${e}" "grid_r${r}_eps${e}.toml" "$REAL_34" --set system.n=60000 \
+      --set system.aspect_ratio="$(aspect 60000)"
   done
+done
+for p in "2.0 0.80" "1.0 0.80" "2.0 0.95" "1.0 0.95" "3.0 0.80" "3.0 0.95" "1.5 0.80" "1.5 0.95"; do
+  set -- $p
+  run "ly69/grid_r$1_eps$2" "grid_r$1_eps$2.toml" "$REAL_69" --set system.n=120000 \
+    --set system.aspect_ratio="$(aspect 120000)"
 done
 log "done: $ROOT"

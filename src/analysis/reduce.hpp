@@ -44,6 +44,23 @@ inline constexpr const char* kReducedDatasets[] = {
     "transverse/dominant_wavelength_per_realization",
     "transverse/zone_width",
     "transverse/zone_width_per_realization",
+    // Beyond the paper (paper/BEYOND.md): the growth of the transverse structure, its spectrum,
+    // and the vorticity observable's relaxation-zone series (runs that have it).
+    "transverse/excess_variance",
+    "transverse/excess_variance_stderr",
+    "transverse/excess_variance_per_realization",
+    "transverse/spectrum",
+    "vorticity/time",
+    "vorticity/series/front",
+    "vorticity/series/front_stderr",
+    "vorticity/series/enstrophy",
+    "vorticity/series/enstrophy_stderr",
+    "vorticity/series/enstrophy_per_realization",
+    "vorticity/series/enstrophy_noise",
+    "vorticity/series/enstrophy_noise_stderr",
+    "vorticity/series/baroclinic_production",
+    "vorticity/series/baroclinic_production_stderr",
+    "vorticity/series/baroclinic_production_per_realization",
 };
 
 /// What a sweep point (a directory beside a sweep.csv) keeps: its end state is in sweep.csv,
