@@ -313,6 +313,53 @@ def section_convergence(paper: Path, beyond: Path) -> list[str]:
     return L
 
 
+CONVERGENCE = [
+    ("strips 0.25 lambda1", "strip0.25"),
+    ("strips 1 lambda1", "strip1.0"),
+    ("samples every 0.025 tau1", "interval0.025"),
+    ("samples every 0.1 tau1", "interval0.1"),
+    ("box twice as long (Lx = 346.8)", "lx2"),
+]
+
+
+def section_sampling(beyond: Path) -> list[str]:
+    L = ["### Sampling and box length", ""]
+    ref = Run(beyond / "convergence/reference")
+    L += [
+        "u_p/u* = 2, eps = 0.95 in the paper's channel, 10 realizations with the paper's seeds:"
+        " the reference (strips 0.5 lambda1, samples every 0.05 tau1, Lx = 173.4) against each"
+        " change, value ± SE and [the change in combined SEs; the sampling variants see the same"
+        " dynamics, so the combined SE overstates the error of their difference].",
+        "",
+    ]
+    if not ref.ok:
+        return L + ["Not measured.", ""]
+    measures = ONE_D + [("late excess variance", "a", "late_excess_variance")]
+    L += ["| variant | " + " | ".join(m[0] for m in measures) + " |",
+          "|---|" + "---|" * len(measures)]
+    refv = [(ref.s(k) if w == "s" else ref.a(k)) for _, w, k in measures]
+    L.append("| reference | " + " | ".join(fmt(*v) for v in refv) + " |")
+    moved = []
+    for label, d in CONVERGENCE:
+        run = Run(beyond / "convergence" / d)
+        if not run.ok:
+            L.append(f"| {label} | not measured |" + " |" * (len(measures) - 1))
+            continue
+        cells = []
+        for (name, w, k), rv in zip(measures, refv):
+            v = run.s(k) if w == "s" else run.a(k)
+            z = zscore(v, rv)
+            if math.isfinite(z) and abs(z) > SIGNIFICANT:
+                moved.append(f"{name} with {label} ({z:+.1f} SE)")
+            cells.append(fmt(*v) + (f" [{z:+.1f}]" if math.isfinite(z) else ""))
+        L.append(f"| {label} | " + " | ".join(cells) + " |")
+    L.append("")
+    L.append("Converged (within 3 combined SE) against every change" if not moved
+             else "Not converged: " + "; ".join(moved) + ".")
+    L.append("")
+    return L
+
+
 def window_means(run: Run, name: str, windows) -> list[tuple[float, float]]:
     """Per realization the mean of a vorticity series over each window [a, b] (tau1); the mean
     and SE of those over realizations."""
@@ -463,6 +510,50 @@ def section_pressure(beyond: Path, binary: str) -> list[str]:
     return L
 
 
+def section_stability(paper: Path, binary: str) -> list[str]:
+    L = ["## 5. Shock stability theory (D'yakov-Kontorovich) against the MD", ""]
+    csv = paper / "hugoniot/sweep.csv"
+    L += [
+        "`hardshock theory stability --from-sweep` on the measured Hugoniot of the paper's sweep"
+        " (eps = 0.95, u* = 10, 50 realizations per point; docs/STABILITY.md): h = j^2 (dV/dp)_H"
+        " along it, the linear-instability limits h < -1 and h > 1 + 2 M2, and the lower edge h_c"
+        " of spontaneous acoustic emission; beside it the MD's verdict (late transverse excess"
+        " variance > 4 SE) of the grid run at the same u_p/u* and eps in the paper's channel.",
+        "",
+    ]
+    if not csv.exists():
+        return L + ["Not measured.", ""]
+    st = json.loads(subprocess.run([binary, "theory", "stability", "--from-sweep", str(csv)],
+                                   check=True, capture_output=True, text=True).stdout)
+    L += ["| u_p/u* | h | h_c (emission) | 1 + 2 M2 | D-K verdict | MD (grid run) |",
+          "|---|---|---|---|---|---|"]
+    agree = []
+    for p in st["points"]:
+        r = p["up_over_ustar"]
+        run = Run(paper / f"grid_r{r:.1f}_eps0.95")
+        md = ("unstable" if run.analysis.get("unstable") else "stable") if run.ok and "unstable" in run.analysis else "—"
+        L.append(
+            f"| {r:g} | {fmt(p['h'], p.get('h_stderr', NaN))} |"
+            f" {fmt(p['emission_lower'], p.get('emission_lower_stderr', NaN))} |"
+            f" {fmt(p['upper'], p.get('upper_stderr', NaN))} | {p['verdict']} | {md} |"
+        )
+        if md != "—":
+            agree.append((r, p["verdict"], md))
+    L.append("")
+    same = [a for a in agree if (a[1] == "stable") == (a[2] == "stable")]
+    L.append(
+        f"Where both exist ({len(agree)} points), D-K and the MD agree at {len(same)}"
+        + (": " + ", ".join(f"u_p/u* = {a[0]:g}" for a in same) if same else "")
+        + ("; they differ at " + ", ".join(f"u_p/u* = {a[0]:g} (D-K {a[1]}, MD {a[2]})"
+                                           for a in agree if a not in same) if len(same) < len(agree) else "")
+        + ". A D-K-stable shock that the MD finds unstable is not a corrugation instability of"
+        " a discontinuity: it is an instability of the relaxation zone's structure, which D-K"
+        " (a sharp front between two equilibrium states) does not describe."
+    )
+    L.append("")
+    return L
+
+
 def num_or_name(name: str):
     try:
         return float(name.split("=")[-1])
@@ -503,8 +594,10 @@ def main() -> None:
     ]
     L += section_width(a.paper, a.beyond)
     L += section_convergence(a.paper, a.beyond)
+    L += section_sampling(a.beyond)
     L += section_mechanism(a.paper, a.beyond)
     L += section_pressure(a.beyond, a.binary)
+    L += section_stability(a.paper, a.binary)
     L += inputs_table(a.paper, a.beyond)
     text = "\n".join(L).rstrip() + "\n"
     a.out.write_text(text)

@@ -213,6 +213,12 @@ std::vector<KeySpec> build_schema() {
   add(real_key("observe.virial_pressure.interval", "0.2", {.min = 0, .max = 1e9}, "tau1",
                "virial_pressure observable: time between its frames, each closing the window "
                "its collisional virial covers (0: sampling.interval)"));
+  add(real_key("observe.upstream_noise.interval", "0.2", {.min = 0, .max = 1e9}, "tau1",
+               "upstream_noise observable: time between its frames (0: sampling.interval)"));
+  add(real_key("observe.upstream_noise.gap", "1.0", {.min = 0, .max = 1e9}, "lambda1",
+               "upstream_noise observable: the 'ahead' region starts this far beyond the front"));
+  add(real_key("observe.upstream_noise.depth", "8.0", {.min = 0, .max = 1e9, .min_open = true},
+               "lambda1", "upstream_noise observable: extent of the 'ahead' region"));
   // Inelastic collapse guard (every scenario) and the cooling scenario's clustering onset.
   add(integer_key("collapse.collisions", "1000", {.min = 10, .max = 1e9}, "-",
                   "inelastic collapse guard: a run stops (exit 3) when one disk collides more than "

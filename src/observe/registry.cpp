@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "observe/pair_correlation.hpp"
+#include "observe/upstream_noise.hpp"
 #include "observe/velocity_distribution.hpp"
 #include "observe/virial_pressure.hpp"
 #include "observe/vorticity.hpp"
@@ -35,6 +36,13 @@ const std::vector<ObservableInfo>& observable_registry() {
        .scenarios = {},
        .allowed = {"shock", "equilibrium"},
        .make = make_virial_pressure},
+      {.name = "upstream_noise",
+       .help = "transverse density spectra of the gas upstream (at the start and just ahead of "
+               "the front) and of the relaxation zone, per realization "
+               "(observe/upstream_noise.hpp)",
+       .scenarios = {},
+       .allowed = {"shock"},
+       .make = make_upstream_noise},
   };
   return table;
 }
