@@ -446,6 +446,70 @@ def section_mechanism(paper: Path, beyond: Path) -> list[str]:
     return L
 
 
+def theory_eos(binary: str, eta: float) -> dict:
+    return json.loads(subprocess.run([binary, "theory", "eos", "--eta", repr(eta)], check=True,
+                                     capture_output=True, text=True).stdout)
+
+
+def correlation(a: np.ndarray, b: np.ndarray) -> float:
+    ok = np.isfinite(a) & np.isfinite(b)
+    if ok.sum() < 3 or np.std(a[ok]) == 0 or np.std(b[ok]) == 0:
+        return NaN
+    return float(np.corrcoef(a[ok], b[ok])[0, 1])
+
+
+def section_upstream(beyond: Path, binary: str) -> list[str]:
+    L = ["### Upstream noise: do the upstream density fluctuations seed the fingers?", ""]
+    L += [
+        "u_p/u* = 2 in the paper's channel with the upstream_noise observable"
+        " (observe/upstream_noise.hpp): per realization the transverse structure factor S(k) of"
+        " the whole gas at the piston start ('initial') and of the gas just ahead of the front"
+        " (1 to 9 lambda1 beyond it, late third: 'ahead'), and the relaxation zone's late"
+        " spectrum. A hard-disk fluid has S(k) = S0(eta1) = (1 - eta)^3/(1 + eta) at these"
+        " wavelengths (k d << 1). Then, mode by mode over the realizations, the correlation r of"
+        " the zone's power with the upstream S(k): if the upstream noise seeds the fingers, the"
+        " realizations with more upstream power at a wavelength have more finger power there."
+        " With R independent realizations |r| > 2.6/sqrt(R) happens by chance at 1% per mode.",
+        "",
+    ]
+    s0 = theory_eos(binary, 0.012)["helfand_s0"]
+    L += ["| run | R | S initial (mean over modes) | S ahead | S0(eta1) | max |r| initial-zone (mode, λ) |"
+          " max |r| ahead-zone (mode, λ) | 1% level | modes beyond it |",
+          "|---|---|---|---|---|---|---|---|---|"]
+    for e in EPS:
+        run = Run(beyond / f"upstream/grid_r2.0_eps{e}")
+        if not run.ok:
+            L.append(f"| eps {e} | — | not measured | | | | | | |")
+            continue
+        ini = run.data("upstream_noise/initial_per_realization")
+        ahd = run.data("upstream_noise/ahead_per_realization")
+        zon = run.data("upstream_noise/zone_per_realization")
+        wl = run.data("upstream_noise/wavelength")
+        if ini is None or ahd is None or zon is None or wl is None:
+            L.append(f"| eps {e} | {run.realizations} | not in the reduced results | | | | | | |")
+            continue
+        R = ini.shape[0]
+        si = mean_se([float(np.nanmean(r)) for r in ini])
+        sa = mean_se([float(np.nanmean(r)) for r in ahd])
+        level = 2.576 / math.sqrt(R)
+        cells, beyond_level = [], 0
+        for up in (ini, ahd):
+            rs = [correlation(up[:, k], zon[:, k]) for k in range(zon.shape[1])]
+            beyond_level += sum(1 for r in rs if math.isfinite(r) and abs(r) > level)
+            finite = [(abs(r), k) for k, r in enumerate(rs) if math.isfinite(r)]
+            if finite:
+                m, k = max(finite)
+                cells.append(f"{rs[k]:+.2f} (k = {k + 1}, {wl[k]:.3g})")
+            else:
+                cells.append("—")
+        L.append(
+            f"| eps {e} | {R} | {fmt(si[0], si[1])} | {fmt(sa[0], sa[1])} | {s0:.4f} | {cells[0]} |"
+            f" {cells[1]} | {level:.2f} | {beyond_level} of {2 * zon.shape[1]} |"
+        )
+    L.append("")
+    return L
+
+
 def section_pressure(beyond: Path, binary: str) -> list[str]:
     L = ["## 4. Measured pressure against the equation of state", ""]
     root = beyond / "pressure/hugoniot"
@@ -466,8 +530,7 @@ def section_pressure(beyond: Path, binary: str) -> list[str]:
         L += ["Not measured.", ""]
         return L
     eta1 = 0.012
-    z1 = json.loads(subprocess.run([binary, "theory", "eos", "--eta", str(eta1)], check=True,
-                                   capture_output=True, text=True).stdout)["helfand_z"]
+    z1 = theory_eos(binary, eta1)["helfand_z"]
     p1 = 0.5 * z1  # rho1 T1 Z(eta1), T1 = 1/2
     L += [
         "| u_p | eta (plateau) | p plateau | p_H plateau | p_KR plateau | moves (plateau) | p piston |"
@@ -596,6 +659,7 @@ def main() -> None:
     L += section_convergence(a.paper, a.beyond)
     L += section_sampling(a.beyond)
     L += section_mechanism(a.paper, a.beyond)
+    L += section_upstream(a.beyond, a.binary)
     L += section_pressure(a.beyond, a.binary)
     L += section_stability(a.paper, a.binary)
     L += inputs_table(a.paper, a.beyond)

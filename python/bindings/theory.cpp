@@ -88,14 +88,16 @@ void bind_theory(py::module_& m) {
         });
   });
   t.def("eos", [](Array eta, Array temperature) {
-    return elementwise<2, 6>(
-        {eta, temperature},
-        {"helfand_z", "henderson_z", "dense_z", "dense_contact_value", "b2", "sound_speed"},
-        [](const std::array<double, 2>& a) {
-          return std::array<double, 6>{th::helfand_z(a[0]),        th::henderson_z(a[0]),
-                                       th::kolafa_rottner_z(a[0]), th::dense_contact_value(a[0]),
-                                       th::enskog_b2(a[0]),        th::sound_speed(a[0], a[1])};
-        });
+    return elementwise<2, 7>({eta, temperature},
+                             {"helfand_z", "henderson_z", "dense_z", "dense_contact_value", "b2",
+                              "helfand_s0", "sound_speed"},
+                             [](const std::array<double, 2>& a) {
+                               return std::array<double, 7>{
+                                   th::helfand_z(a[0]),        th::henderson_z(a[0]),
+                                   th::kolafa_rottner_z(a[0]), th::dense_contact_value(a[0]),
+                                   th::enskog_b2(a[0]),        th::helfand_s0(a[0]),
+                                   th::sound_speed(a[0], a[1])};
+                             });
   });
   t.def("elastic_shock", [](Array up, Array eta1) {
     return elementwise<2, 7>({up, eta1}, kStateNames, [](const std::array<double, 2>& a) {

@@ -119,8 +119,8 @@ def eos(eta: ArrayLike = 0.012, temperature: ArrayLike = T1) -> TheoryResult:
 
     Returns eta, temperature, helfand_z (Z = p/(nT) = 1/(1-eta)^2, the paper's), henderson_z,
     dense_z (Kolafa-Rottner, NaN above eta = 0.70), dense_contact_value (NaN there too), b2
-    (Enskog factor g(contact)), sound_speed (adiabatic, Helfand gas, u_rms1).
-    eta in (0, 0.9); temperature > 0."""
+    (Enskog factor g(contact)), helfand_s0 (long-wavelength structure factor (1-eta)^3/(1+eta)),
+    sound_speed (adiabatic, Helfand gas, u_rms1). eta in (0, 0.9); temperature > 0."""
     shape, a = _inputs("eos", [("eta", eta, _ETA), ("temperature", temperature, _POSITIVE)])
     out = _k.eos(a["eta"], a["temperature"])
     return _result(shape, {"eta": a["eta"], "temperature": a["temperature"]}, out)

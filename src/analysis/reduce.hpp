@@ -61,6 +61,16 @@ inline constexpr const char* kReducedDatasets[] = {
     "vorticity/series/baroclinic_production",
     "vorticity/series/baroclinic_production_stderr",
     "vorticity/series/baroclinic_production_per_realization",
+    "upstream_noise/wavelength",
+    "upstream_noise/initial",
+    "upstream_noise/initial_stderr",
+    "upstream_noise/initial_per_realization",
+    "upstream_noise/ahead",
+    "upstream_noise/ahead_stderr",
+    "upstream_noise/ahead_per_realization",
+    "upstream_noise/zone",
+    "upstream_noise/zone_stderr",
+    "upstream_noise/zone_per_realization",
 };
 
 /// What a sweep point (a directory beside a sweep.csv) keeps: its end state is in sweep.csv,

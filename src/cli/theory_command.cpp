@@ -32,7 +32,8 @@ topics:
   units       --n N (30000) --eta E (0.012) --aspect Lx/Ly (172.9/17.2)
               -> diameter, radius, lambda1, tau1, n1, lx, ly
   eos         --eta E (0.012) --temperature T (0.5)
-              -> helfand_z, henderson_z, dense_z (Kolafa-Rottner, eta <= 0.70), b2, sound_speed
+              -> helfand_z, henderson_z, dense_z (Kolafa-Rottner, eta <= 0.70), b2, helfand_s0,
+                 sound_speed
   shock       --up U (required) --model elastic|isothermal (elastic) --ustar U* (10)
               --eta1 E (0.012)
               -> shock_speed, density_ratio, temperature_ratio, pressure_ratio
@@ -178,6 +179,7 @@ json eos_topic(const std::vector<std::string>& args) {
           {"dense_z", th::kolafa_rottner_z(eta)},
           {"dense_contact_value", th::dense_contact_value(eta)},
           {"b2", th::enskog_b2(eta)},
+          {"helfand_s0", th::helfand_s0(eta)},
           {"sound_speed", th::sound_speed(eta, t)}};
 }
 
