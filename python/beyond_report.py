@@ -566,7 +566,11 @@ def section_pressure(beyond: Path, binary: str) -> list[str]:
         " density and temperature (what the Hugoniot points of the paper use) and Kolafa-Rottner's"
         " p_KR; the force on the piston per unit length and the Rayleigh line p1 + rho1 D u_p"
         " (momentum balance) check p at the piston. 'moves' = (p - p_H)/p_H: how far the Hugoniot"
-        " point's pressure moves when measured instead of computed.",
+        " point's pressure moves when measured instead of computed. The ± of 'moves' combines the"
+        " two SEs as if independent; both come from the same disks, so it overstates the error."
+        " Part of a shortfall is expected: an activated impact transfers (1 + eps)/2 of the"
+        " elastic impulse, so a granular gas has Z - 1 = (1 + e) eta g rather than 2 eta g, which"
+        " the equilibrium EOS does not know.",
         "",
     ]
     if not csv.exists():
@@ -576,9 +580,10 @@ def section_pressure(beyond: Path, binary: str) -> list[str]:
     z1 = theory_eos(binary, eta1)["helfand_z"]
     p1 = 0.5 * z1  # rho1 T1 Z(eta1), T1 = 1/2
     L += [
-        "| u_p | eta (plateau) | p plateau | p_H plateau | p_KR plateau | moves (plateau) | p piston |"
-        " p_H piston | moves (piston) | force on piston | p1 + rho1 D u_p |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "| u_p | eta (plateau) | p plateau | p_H plateau | p_KR plateau | moves (plateau) | eta"
+        " (piston) | p piston | p_H piston | moves (piston) | force on piston | p1 + rho1 D"
+        " u_p |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     moves = []
     for d in sorted(root.iterdir(), key=lambda p: num_or_name(p.name)):
@@ -594,13 +599,17 @@ def section_pressure(beyond: Path, binary: str) -> list[str]:
         mech = run.s("virial_pressure_piston_mechanical")
         dd, dse = run.s("shock_speed")
         eta2 = eta1 * num(run.summary.get("post_shock_density_ratio"))
+        # strips 1-2 where the observable has it, else the piston strip of the summary
+        eta_p = num(run.summary.get("virial_pressure_piston_eta",
+                                    eta1 * num(run.summary.get("density_ratio_piston"))))
         mp = (pv - ph) / ph if ph else NaN
         mq = (qv - qh) / qh if qh else NaN
         mps = math.hypot(pvs, phs) / ph if ph else NaN
         moves.append((up, eta2, mp, mps))
         L.append(
             f"| {up:g} | {eta2:.3f} | {fmt(pv, pvs)} | {fmt(ph, phs)} | {fmt(pk, pks)} |"
-            f" {fmt(100 * mp, 100 * mps)}% | {fmt(qv, qvs)} | {fmt(qh, qhs)} | {fmt(100 * mq)}% |"
+            f" {fmt(100 * mp, 100 * mps)}% | {eta_p:.3f} | {fmt(qv, qvs)} | {fmt(qh, qhs)} |"
+            f" {fmt(100 * mq)}% |"
             f" {fmt(*mech)} | {fmt(p1 + dd * up, dse * up)} |"
         )
     L.append("")

@@ -217,6 +217,8 @@ void VirialPressure::scalars(ObservableScalars& out) const {
   out["virial_pressure_plateau_eos"] = strip_mean(p.eos, from, to);
   out["virial_pressure_piston"] = strip_mean(p.pressure, 1, 3);
   out["virial_pressure_piston_helfand"] = strip_mean(p.helfand, 1, 3);
+  out["virial_pressure_piston_eos"] = strip_mean(p.eos, 1, 3);
+  out["virial_pressure_piston_eta"] = strips_.packing_fraction * strip_mean(p.density, 1, 3);
   const std::size_t mid = last / 2;
   const double dt = static_cast<double>(last - mid) * opt_.interval;
   out["virial_pressure_piston_mechanical"] =

@@ -25,10 +25,11 @@
 //   equilibrium: virial_pressure_compressibility, the box's p / (n T) over all windows;
 //   shock, at the last frame: virial_pressure_plateau{,_helfand,_eos} averaged over the strips
 //   of the plateau (0.4 to 0.8 of the way to the front, as post_shock_density_ratio), the same
-//   near the piston (virial_pressure_piston{,_helfand}: strips 1 and 2, clear of the layer at
-//   the face), and virial_pressure_piston_mechanical, the force on the piston per unit length
-//   over the second half of the run (the engine's piston work / (u_p dt Ly)): the momentum
-//   balance the strips must reproduce.
+//   near the piston (virial_pressure_piston{,_helfand,_eos}: strips 1 and 2, clear of the layer
+//   at the face, and their packing fraction virial_pressure_piston_eta), and
+//   virial_pressure_piston_mechanical, the force on the piston per unit length over the second half
+//   of the run (the engine's piston work / (u_p dt Ly)): the momentum balance the strips must
+//   reproduce.
 // Ensemble per [frame][strip]: mean and standard error of each field, and the exact sums.
 #include <cstdint>
 #include <memory>
