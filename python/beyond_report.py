@@ -127,15 +127,6 @@ def half_time(run: Run) -> float:
     return float(t[ok[0]]) if ok.size else NaN
 
 
-def onset(ratios_runs: list[tuple[float, Run]]) -> str:
-    """The smallest u_p/u* whose late excess variance exceeds 4 SE (the unstable rule)."""
-    for r, run in ratios_runs:
-        if run.ok and run.analysis.get("unstable") is True:
-            return f"{r:g}"
-    measured = [r for r, run in ratios_runs if run.ok and "unstable" in run.analysis]
-    return f"> {max(measured):g}" if measured else "not measured"
-
-
 def fmt(v: float, e: float = NaN, digits: int = 3) -> str:
     if not math.isfinite(v):
         return "—"
@@ -180,6 +171,34 @@ def width_runs(paper: Path, beyond: Path, r: float, e: str) -> list[tuple[float,
     return out
 
 
+CONTROLS = {17.25: "control/elastic_r2.0_xp100", 34.5: "control/elastic_r2.0_xp100_ly34.5"}
+
+
+def control_for(beyond: Path, ly: float) -> tuple[float, Run]:
+    """The elastic control at this width, else at the nearest width that has one."""
+    have = [(abs(w - ly), w) for w, d in CONTROLS.items() if Run(beyond / d).ok]
+    if not have:
+        return NaN, Run(beyond / "control/none")
+    w = min(have)[1]
+    return w, Run(beyond / CONTROLS[w])
+
+
+def verdict(run: Run, beyond: Path, ly: float) -> dict:
+    """The late excess variance above the floor of a planar uniform zone (analysis.json), and
+    against the same measure in the elastic control (a planar zone that does not relax): unstable
+    when above it by more than 4 combined SE."""
+    v, se = run.a("late_excess_variance")
+    fl = num(run.analysis.get("late_excess_variance_floor"))
+    above = v - fl
+    cw, ctl = control_for(beyond, ly)
+    cv, cse = ctl.a("late_excess_variance") if ctl.ok else (NaN, NaN)
+    c_above = cv - num(ctl.analysis.get("late_excess_variance_floor")) if ctl.ok else NaN
+    comb = math.hypot(se, cse) if math.isfinite(cse) else NaN
+    z = (above - c_above) / comb if comb and comb > 0 else NaN
+    return {"ev": (v, se), "floor": fl, "above": above, "control": (c_above, cse), "control_ly": cw,
+            "z": z, "unstable": math.isfinite(z) and z > 4.0, "raw": bool(run.analysis.get("unstable"))}
+
+
 def section_width(paper: Path, beyond: Path) -> list[str]:
     L = ["## 1. Channel width: is the finger wavelength set by the gas or by the box?", ""]
     L += [
@@ -195,9 +214,21 @@ def section_width(paper: Path, beyond: Path) -> list[str]:
         " the relaxation zone rather than growing from a small seed, so no growth rate is"
         " defined).",
         "",
+        "**The instability measure depends on the width by itself.** The excess variance of a"
+        " strip is measured about the strip's own mean, which a planar uniform zone pays with"
+        " -S0(eta)/(disks in the strip) (analysis.json late_excess_variance_floor, from the"
+        " ensemble density field): the floor halves when Ly doubles. The paper's rule (late > 4 SE,"
+        " column 'raw') therefore says 'more unstable' in a wider channel for a zone that did not"
+        " change. Here a run is unstable when its excess above the floor exceeds that of the"
+        " elastic control (eps = 1, u_p = 20: a planar zone that does not relax; at the same width"
+        " where it was run, else at 17.25) by more than 4 combined SE (column z). The floor model"
+        " leaves +0.001 in the planar control (the cells' hard-disk boundary and the zone's"
+        " inhomogeneity, which it does not model): that is why the control, not 0, is the"
+        " reference.",
+        "",
         "| u_p/u* | eps | Ly | R | lambda_dom | sd | lambda_dom/Ly | lambda_ens | late excess"
-        " variance | t_half (tau1) | unstable |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        " variance | floor | above floor | z vs control | t_half (tau1) | raw | unstable |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     verdicts = []
     for e in EPS:
@@ -206,24 +237,33 @@ def section_width(paper: Path, beyond: Path) -> list[str]:
             xs, ys, es = [], [], []
             for ly, n, run in rows:
                 if not run.ok:
-                    L.append(f"| {r:g} | {e} | {ly:g} | — | not measured | | | | | | |")
+                    L.append(f"| {r:g} | {e} | {ly:g} | — | not measured |" + " |" * 10)
                     continue
                 w = wavelengths(run)
-                ev = run.a("late_excess_variance")
+                vd = verdict(run, beyond, ly)
                 th = half_time(run)
-                unstable = run.analysis.get("unstable")
                 L.append(
                     f"| {r:g} | {e} | {ly:g} | {run.realizations} | {fmt(w['mean'], w['se'])} |"
                     f" {fmt(w['sd'])} | {fmt(w['mean'] / ly)} | {fmt(w['ensemble'])} |"
-                    f" {fmt(*ev)} | {fmt(th)} | {'yes' if unstable else 'no'} |"
+                    f" {fmt(*vd['ev'])} | {fmt(vd['floor'])} | {fmt(vd['above'])} |"
+                    f" {fmt(vd['z'], digits=2)} | {fmt(th)} | {'yes' if vd['raw'] else 'no'} |"
+                    f" {'yes' if vd['unstable'] else 'no'} |"
                 )
-                if unstable:
+                if vd["unstable"]:
                     xs.append(ly)
                     ys.append(w["mean"])
                     es.append(w["se"])
             beta, beta_se = slope_loglog(xs, ys, es)
             if math.isfinite(beta) and len(xs) >= 2:
                 verdicts.append((r, e, beta, beta_se, len(xs)))
+    L.append("")
+    ctl = [(w, Run(beyond / d)) for w, d in CONTROLS.items()]
+    for w, c in ctl:
+        if c.ok:
+            v, se = c.a("late_excess_variance")
+            fl = num(c.analysis.get("late_excess_variance_floor"))
+            L.append(f"Elastic control at Ly = {w:g} (R = {c.realizations}): late excess variance"
+                     f" {fmt(v, se)}, floor {fmt(fl)}, above the floor {fmt(v - fl)}.")
     L.append("")
     L.append(
         "**Scaling of the wavelength with the channel** (lambda_dom ~ Ly^beta over the widths where"
@@ -232,6 +272,7 @@ def section_width(paper: Path, beyond: Path) -> list[str]:
     L.append("")
     if not verdicts:
         L.append("- not measured (fewer than two unstable widths at every point)")
+    kinds = {}
     for r, e, beta, bse, k in verdicts:
         if abs(beta - 1) <= SIGNIFICANT * bse and abs(beta) > SIGNIFICANT * bse:
             word = "set by the box"
@@ -239,43 +280,49 @@ def section_width(paper: Path, beyond: Path) -> list[str]:
             word = "set by the gas"
         else:
             word = "undecided"
+        kinds.setdefault(word, []).append(f"{r:g}/{e} (beta {beta:.2f} ± {bse:.2f})")
         L.append(f"- u_p/u* = {r:g}, eps = {e}: beta = {beta:.2f} ± {bse:.2f} ({k} widths): {word}")
-    if verdicts:
-        kinds = {}
-        for r, e, beta, bse, k in verdicts:
-            w = ("box" if abs(beta - 1) <= SIGNIFICANT * bse and abs(beta) > SIGNIFICANT * bse else
-                 "gas" if abs(beta) <= SIGNIFICANT * bse and abs(beta - 1) > SIGNIFICANT * bse else
-                 "undecided")
-            kinds.setdefault(w, []).append(f"{r:g}/{e} (beta {beta:.2f} ± {bse:.2f})")
-        FINDINGS.append("Finger wavelength against the channel width (u_p/u*/eps): " + "; ".join(
-            f"set by the {k}: " + ", ".join(v) if k != "undecided" else "undecided: " + ", ".join(v)
-            for k, v in sorted(kinds.items())) + ".")
-    else:
-        FINDINGS.append("Finger wavelength against the channel width: not measured yet (fewer than"
-                        " two unstable widths at every point).")
+    FINDINGS.append(
+        "Finger wavelength against the channel width (u_p/u*/eps): "
+        + ("; ".join(f"{k}: " + ", ".join(v) for k, v in sorted(kinds.items())) if kinds
+           else "not measured (fewer than two unstable widths at every point)") + ".")
     L.append("")
-    L.append("**Onset** (smallest u_p/u* whose late excess variance exceeds 4 SE):")
+    L.append("**Onset** (the smallest u_p/u* of the grid that is unstable by the criterion above):")
     L.append("")
     for e in EPS:
         parts = []
-        for i, (ly, _) in enumerate(WIDTHS):
-            pts = [(r, width_runs(paper, beyond, r, e)[i][2]) for r in RATIOS]
-            parts.append(f"Ly = {ly:g}: {onset(pts)}")
+        for ly, _ in WIDTHS:
+            first = "not measured"
+            measured = []
+            for r in RATIOS:
+                run = [x for x in width_runs(paper, beyond, r, e) if x[0] == ly][0][2]
+                if not run.ok:
+                    continue
+                measured.append(r)
+                if verdict(run, beyond, ly)["unstable"]:
+                    first = f"{r:g}"
+                    break
+            else:
+                if measured:
+                    first = f"> {max(measured):g}"
+            parts.append(f"Ly = {ly:g}: {first}")
         L.append(f"- eps = {e}: " + "; ".join(parts))
         FINDINGS.append(f"Onset at eps = {e}: " + "; ".join(parts) + " (grid 1.0, 1.5, 2.0, 3.0).")
     L.append("")
-    L.append("**Is u_p/u* = 1.0 unstable?** Its late excess variance against 0 in every channel:")
+    L.append("**Is u_p/u* = 1.0 unstable?** Raw, above the floor, and against the control:")
     L.append("")
     for e in EPS:
         for ly, _, run in width_runs(paper, beyond, 1.0, e):
             if not run.ok:
                 L.append(f"- eps = {e}, Ly = {ly:g}: not measured")
                 continue
-            v, s = run.a("late_excess_variance")
-            z = v / s if s > 0 else NaN
+            vd = verdict(run, beyond, ly)
+            v, s = vd["ev"]
             L.append(
-                f"- eps = {e}, Ly = {ly:g}: {fmt(v, s)} ({z:.1f} SE; R = {run.realizations}):"
-                f" {'unstable' if run.analysis.get('unstable') else 'not distinguishable from stable'}"
+                f"- eps = {e}, Ly = {ly:g} (R = {run.realizations}): raw {fmt(v, s)}"
+                f" ({v / s:.1f} SE), above the floor {fmt(vd['above'], s)}, against the control"
+                f" (Ly {vd['control_ly']:g}) {fmt(vd['z'], digits=2)} SE:"
+                f" {'unstable' if vd['unstable'] else 'not distinguishable from a planar zone'}"
             )
     L.append("")
     return L

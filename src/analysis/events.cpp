@@ -6,6 +6,7 @@
 
 #include "analysis/far_wall.hpp"
 #include "analysis/statistics.hpp"
+#include "theory/eos.hpp"
 
 namespace hardshock::analysis {
 
@@ -276,6 +277,23 @@ InstabilityVerdict instability_verdict(const std::vector<double>& t, const std::
   v.unstable = std::isfinite(v.late_excess_variance_stderr) &&
                v.late_excess_variance > 4.0 * v.late_excess_variance_stderr;
   return v;
+}
+
+std::vector<double> excess_variance_floor(const XtField& density, const std::vector<double>& front,
+                                          double eta1, double disks_at_rho1) {
+  std::vector<double> out(density.nt(), kNaN);
+  for (std::size_t i = 0; i < density.nt() && i < front.size(); ++i) {
+    if (!std::isfinite(front[i])) continue;
+    double sum = 0, n = 0;
+    for (std::size_t j = 0; j < density.nx() && density.x[j] < front[i]; ++j) {
+      const double rho = density.at(i, j);
+      if (!(rho >= 0.5) || !(eta1 * rho < 0.9)) continue;
+      sum += -theory::helfand_s0(eta1 * rho) / (rho * disks_at_rho1);
+      n += 1;
+    }
+    if (n > 0) out[i] = sum / n;
+  }
+  return out;
 }
 
 }  // namespace hardshock::analysis

@@ -133,6 +133,17 @@ InstabilityVerdict instability_verdict(const std::vector<double>& t,
                                        const std::vector<double>& per_realization,
                                        std::size_t realizations);
 
+/// The excess variance a planar zone of uniform hard-disk fluid still shows, per sample: the
+/// variance about a strip's own mean misses one of its cells' degrees of freedom, so a strip
+/// of N disks at packing fraction eta has E[excess variance] = -S0(eta) / N
+/// (observe/transverse_sampler.hpp, theory::helfand_s0). Here the mean of that over the zone's
+/// strips (centre between the piston face and the front, at least half the disks a strip holds
+/// at rho1) of the ensemble-mean density field: rho = density (rho/rho1) at x, N = rho
+/// disks_at_rho1, eta = eta1 rho. NaN where the zone holds no such strip. The floor scales as
+/// 1/Ly: without it, channels of different widths are compared with different offsets.
+std::vector<double> excess_variance_floor(const XtField& density, const std::vector<double>& front,
+                                          double eta1, double disks_at_rho1);
+
 inline constexpr const char* kInstabilityRule =
     "late = mean of transverse excess variance over the last third of the run (t >= t0 + 2/3 "
     "(t_end - t0)); stderr from the spread of per-realization late means (sd/sqrt(R), R >= 5), "

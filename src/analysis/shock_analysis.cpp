@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <optional>
 #include <sstream>
 
@@ -364,7 +365,7 @@ json analyze_run(const fs::path& dir, const AnalysisOptions& opt) {
 
   // ---------------------------------------------------------------- instability
   InstabilityVerdict iv;
-  double late_wavelength = kNaN, late_zone = kNaN;
+  double late_wavelength = kNaN, late_zone = kNaN, ev_floor = kNaN;
   if (d.has_transverse) {
     iv = instability_verdict(d.time, d.excess_variance, d.excess_variance_per_realization,
                              d.realizations);
@@ -380,6 +381,18 @@ json analyze_run(const fs::path& dir, const AnalysisOptions& opt) {
       double total = 0;
       for (double v : late) total += v;
       if (km > 0 && total > 0) late_wavelength = d.ly / static_cast<double>(km);
+    }
+    // The late floor a planar uniform zone would show (events.hpp), and the excess above it.
+    if (std::isfinite(d.ly) && nt >= 2) {
+      const double w = fl.density.x.size() >= 2 ? fl.density.x[1] - fl.density.x[0] : kNaN;
+      const double d1 = theory::diameter_over_lambda(fl.eta1);
+      const double n1 = 4.0 * fl.eta1 / (std::numbers::pi * d1 * d1);
+      const std::vector<double> floor =
+          excess_variance_floor(fl.density, fl.front, fl.eta1, n1 * w * d.ly);
+      std::vector<double> late_floor;
+      for (std::size_t k = 0; k < nt && k < floor.size(); ++k)
+        if (d.time[k] >= iv.window_start - 1e-12) late_floor.push_back(floor[k]);
+      ev_floor = mean_of(late_floor);
     }
     std::vector<double> zl;
     for (std::size_t k = 0; k < nt && k < d.zone_width.size(); ++k)
@@ -651,6 +664,13 @@ json analyze_run(const fs::path& dir, const AnalysisOptions& opt) {
   s["late_excess_variance"] = num(iv.late_excess_variance);
   s["late_excess_variance_stderr"] = num(iv.late_excess_variance_stderr);
   s["unstable"] = iv.unstable;
+  // The same against the floor a planar uniform zone would show (excess_variance_floor).
+  const double above = iv.late_excess_variance - ev_floor;
+  s["late_excess_variance_floor"] = num(ev_floor);
+  s["late_excess_variance_above_floor"] = num(above);
+  s["unstable_above_floor"] = std::isfinite(above) &&
+                              std::isfinite(iv.late_excess_variance_stderr) &&
+                              above > 4.0 * iv.late_excess_variance_stderr;
   // What made it: this build, and the hash of the analyzed run's config (no date: analyzing
   // the same run twice gives the same file).
   nlohmann::json prov = io::provenance_json(analyzed_config(fields));
