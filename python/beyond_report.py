@@ -731,16 +731,26 @@ def num_or_name(name: str):
 
 
 def inputs_table(paper: Path, beyond: Path) -> list[str]:
-    L = ["## Inputs", "", "| run | N | Ly (lambda1) | R | made by |", "|---|---|---|---|---|"]
+    L = ["## Inputs", "",
+         "Every run of `paper/run_beyond.sh` in the reduced results, with what made it (commit; '+'"
+         " a build from a modified tree) and what it cost (the sum of its realizations' wall"
+         " times, thread-seconds, on the 2-core machine it ran on, shared with builds).", "",
+         "| run | N | Ly (lambda1) | R | made by | thread-s |", "|---|---|---|---|---|---|"]
     dirs = sorted({p.parent for p in beyond.rglob("summary.json")})
+    total = 0.0
     for d in dirs:
         run = Run(d)
         prov = run.summary.get("provenance", {})
+        cost = num(run.summary.get("wall_seconds_total"))
+        total += cost if math.isfinite(cost) else 0.0
+        dirty = "+" if str(prov.get("dirty", "false")).lower() == "true" else ""
         L.append(
             f"| {d.relative_to(beyond).as_posix()} | {run.summary.get('n', '—')} |"
             f" {fmt(num(run.summary.get('ly')), digits=4)} | {run.realizations} |"
-            f" {str(prov.get('commit', '?'))[:7]} |"
+            f" {str(prov.get('commit', '?'))[:7]}{dirty} | {fmt(cost, digits=4)} |"
         )
+    L.append("")
+    L.append(f"Total: {total:,.0f} thread-seconds ({total / 3600:.1f} h of one core).")
     L.append("")
     return L
 
