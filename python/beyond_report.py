@@ -494,6 +494,17 @@ def section_mechanism(paper: Path, beyond: Path) -> list[str]:
         windows = [(0.0, 1.0), (tpb[0] - 0.5, tpb[0] + 0.5),
                    (t_end * 2.0 / 3.0 if math.isfinite(t_end) else NaN, t_end)]
         prod = window_means(run, "vorticity/series/baroclinic_production", windows)
+        if label.startswith("eps") and all(math.isfinite(w[0]) for w in prod):
+            names = ["the formation", "the pull-back", "the late third"]
+            k = max(range(3), key=lambda i: prod[i][0])
+            peak_at_pb = all(prod[1][0] - prod[i][0] > SIGNIFICANT * math.hypot(prod[1][1], prod[i][1])
+                             for i in (0, 2))
+            FINDINGS.append(
+                f"Baroclinic production ({label}): " + ", ".join(
+                    f"{n} {fmt(*w)}" for n, w in zip(names, prod)) + f" lambda1^2/tau1^3; largest in"
+                f" {names[k]}; " + ("it peaks at the pull-back (the re-pressurization wave reaching"
+                                    " the front)." if peak_at_pb else
+                                    "no peak when the re-pressurization wave reaches the front."))
         L.append(
             f"| {label} | {run.realizations} | {fmt(*run.a('late_excess_variance'))} |"
             f" {fmt(ratio)} | {fmt(*tpb)} | {fmt(*run.a('pullback_depth'))} |"
