@@ -279,7 +279,7 @@ def section_width(paper: Path, beyond: Path) -> list[str]:
         elif abs(beta) <= SIGNIFICANT * bse and abs(beta - 1) > SIGNIFICANT * bse:
             word = "set by the gas"
         else:
-            word = "undecided"
+            word = "between the two (beta neither 0 nor 1 within 3 SE)"
         kinds.setdefault(word, []).append(f"{r:g}/{e} (beta {beta:.2f} ± {bse:.2f})")
         L.append(f"- u_p/u* = {r:g}, eps = {e}: beta = {beta:.2f} ± {bse:.2f} ({k} widths): {word}")
     FINDINGS.append(
@@ -293,14 +293,16 @@ def section_width(paper: Path, beyond: Path) -> list[str]:
         parts = []
         for ly, _ in WIDTHS:
             first = "not measured"
-            measured = []
+            measured, missing = [], []
             for r in RATIOS:
                 run = [x for x in width_runs(paper, beyond, r, e) if x[0] == ly][0][2]
                 if not run.ok:
+                    missing.append(f"{r:g}")
                     continue
                 measured.append(r)
                 if verdict(run, beyond, ly)["unstable"]:
-                    first = f"{r:g}"
+                    first = f"{r:g}" if not missing else (
+                        f"<= {r:g} ({', '.join(missing)} not measured)")
                     break
             else:
                 if measured:
