@@ -8,15 +8,15 @@
 #include "cli/config_command.hpp"
 #include "cli/export_command.hpp"
 #include "cli/hydro_command.hpp"
+#include "cli/merge_command.hpp"
 #include "cli/reduce_command.hpp"
 #include "cli/report_command.hpp"
 #include "cli/run_command.hpp"
+#include "cli/sweep_command.hpp"
 #include "cli/theory_command.hpp"
 #include "io/config.hpp"
 #include "io/provenance.hpp"
 #include "parallel/mpi.hpp"
-#include "scenario/shock_ensemble.hpp"
-#include "scenario/sweep.hpp"
 
 namespace {
 const char* const kHelp = R"(usage: hardshock COMMAND [options]

@@ -18,10 +18,8 @@
 #include "io/provenance.hpp"
 #include "parallel/mpi.hpp"
 #include "scenario/checkpoint.hpp"
-#include "scenario/cooling.hpp"
-#include "scenario/equilibrium.hpp"
+#include "scenario/scenarios.hpp"
 #include "scenario/setup.hpp"
-#include "scenario/shock.hpp"
 
 namespace hardshock {
 
@@ -273,26 +271,13 @@ int execute(const Config& cfg, RunOptions opt, const std::string& out_dir,
     opt.checkpoint = &*ck;
     install_stop_handlers();
   }
-  // One entry per scenario of the schema's `scenario` choices; a name without an entry is an
-  // error, never another scenario.
-  using Scenario = nlohmann::json (*)(const Config&, const RunOptions&, io::OutputDir&);
-  static const std::pair<const char*, Scenario> kScenarios[] = {
-      {"equilibrium", [](const Config& c, const RunOptions& o,
-                         io::OutputDir& d) { return run_equilibrium(c, o, d); }},
-      {"shock", run_shock},
-      {"cooling", run_cooling},
-  };
-  Scenario run_scenario = nullptr;
-  for (const auto& [name, fn] : kScenarios)
-    if (scenario == name) run_scenario = fn;
-  if (!run_scenario)
-    throw std::logic_error("scenario \"" + scenario + "\" has no entry in run_command.cpp");
+  const ScenarioEntry& entry = scenario_entry(scenario);
   const bool terminal = opt.progress == ProgressMode::Terminal;
   ProgressBoard::instance().start(opt.end_realization - opt.first_realization);
   io::OutputDir dir(out_dir);
   nlohmann::json summary;
   try {
-    summary = run_scenario(cfg, opt, dir);
+    summary = entry.run(cfg, opt, dir);
   } catch (const Simulation::CollapseError& e) {
     if (terminal) std::cerr << "\n";
     // Nothing of this run is kept (the output directory is removed unless it existed before).

@@ -55,6 +55,23 @@ std::optional<io::InArchive> Checkpoint::open(const char* kind, std::int64_t k) 
   return ar;
 }
 
+void Checkpoint::save_collapse(std::int64_t k, const std::string& message) const {
+  io::OutArchive ar;
+  ar(message);
+  write("collapsed", k, ar);
+  std::error_code ec;
+  std::filesystem::remove(path("partial", k), ec);
+}
+
+std::optional<std::string> Checkpoint::load_collapse(std::int64_t k) const {
+  auto ar = open("collapsed", k);
+  if (!ar) return std::nullopt;
+  std::string message;
+  (*ar)(message);
+  ar->expect_end();
+  return message;
+}
+
 void Checkpoint::write(const char* kind, std::int64_t k, const io::OutArchive& ar) const {
   io::OutArchive head;
   head(run_id_, k);

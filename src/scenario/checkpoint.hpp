@@ -6,6 +6,7 @@
 //   run.json        the non-physics options that fix the outputs (realization range, --check)
 //   done_K.bin      realization K, finished: its whole result (never recomputed)
 //   partial_K.bin   realization K in progress, as of its last canonical point
+//   collapsed_K.bin realization K ended in inelastic collapse: the message (scenario/driver.hpp)
 // Every file is written atomically (io/atomic_file) and checksummed (io/archive); a resumed run
 // skips done realizations, continues partial ones and starts the others, so its outputs are
 // byte-identical to an uninterrupted run. File names carry the global realization index, so
@@ -103,6 +104,9 @@ class Checkpoint {
   /// The saved state of realization k in progress (read it in the order it was written).
   std::optional<io::InArchive> load_partial(std::int64_t k) const { return open("partial", k); }
   void save_partial(std::int64_t k, const io::OutArchive& ar) const { write("partial", k, ar); }
+  /// Realization k collapsed (collapsed_K.bin): its message, kept like a finished result.
+  void save_collapse(std::int64_t k, const std::string& message) const;
+  std::optional<std::string> load_collapse(std::int64_t k) const;
 
  private:
   std::filesystem::path path(const char* kind, std::int64_t k) const;

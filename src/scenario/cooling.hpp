@@ -28,6 +28,7 @@
 // Inelastic collapse (constant eps) is detected by a CollapseGuard (observe/cooling_collapse.hpp)
 // and ends the run with an InelasticCollapseError (a std::runtime_error): the message of the
 // lowest-numbered collapsing realization, the same for any --jobs.
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -39,6 +40,9 @@
 namespace hardshock {
 
 nlohmann::json run_cooling(const Config& cfg, const RunOptions& opt, io::OutputDir& dir);
+/// `hardshock merge` of cooling parts (run directories of disjoint realizations of `cfg`).
+nlohmann::json merge_cooling(const Config& cfg, const std::vector<std::filesystem::path>& parts,
+                             io::OutputDir& dir);
 
 namespace cooling {
 

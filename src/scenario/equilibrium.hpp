@@ -3,7 +3,9 @@
 // checks (collision frequency over the Boltzmann value = g(eta), Z from the collisional virial,
 // velocity kurtosis, activated fraction), and the observables of observe.list over the
 // measurement phase (by default g(r) and the velocity distribution: observe/registry.cpp).
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "io/atomic_file.hpp"
 #include "io/config.hpp"
@@ -16,5 +18,8 @@ namespace hardshock {
 nlohmann::json run_equilibrium(const Config& cfg, const RunOptions& opt, io::OutputDir& dir);
 /// The same summary without any output file.
 nlohmann::json run_equilibrium(const Config& cfg, const RunOptions& opt);
+/// `hardshock merge` of equilibrium parts (run directories of disjoint realizations of `cfg`).
+nlohmann::json merge_equilibrium(const Config& cfg, const std::vector<std::filesystem::path>& parts,
+                                 io::OutputDir& dir);
 
 }  // namespace hardshock

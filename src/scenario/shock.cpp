@@ -6,26 +6,20 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
-#include <map>
-#include <mutex>
 #include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "engine/engine_state.hpp"
 #include "engine/rng.hpp"
 #include "io/archive.hpp"
-#include "io/h5md.hpp"
-#include "io/hdf5.hpp"
-#include "observe/audit.hpp"
 #include "observe/observer_list.hpp"
-#include "observe/progress.hpp"
 #include "observe/strip_sampler.hpp"
 #include "observe/transverse_sampler.hpp"
-#include "observe/velocity_moments.hpp"
-#include "parallel/mpi.hpp"
-#include "scenario/checkpoint.hpp"
-#include "scenario/ensemble.hpp"
+#include "scenario/driver.hpp"
+#include "scenario/phases.hpp"
 #include "scenario/shock_ensemble.hpp"
-#include "scenario/summary_stats.hpp"
 #include "theory/shock.hpp"
 
 namespace hardshock {
@@ -45,7 +39,18 @@ double default_regrid_interval(double up, double eta1) {
   return gap > 0 ? kRegridFrontTravel / gap : kRegridFrontTravel / up;
 }
 
-enum { kCount = 0, kDensity = 1, kU = 3, kT = 5 };
+// The strip fields the realization reads (kStripFieldNames order), found by name.
+std::size_t strip_field(const char* name) {
+  const auto it = std::find(kStripFieldNames.begin(), kStripFieldNames.end(), name);
+  if (it == kStripFieldNames.end()) throw std::logic_error(std::string("no strip field ") + name);
+  return static_cast<std::size_t>(it - kStripFieldNames.begin());
+}
+/// The fields of a strip profile the realization reads, by index.
+struct StripFieldIndex {
+  std::size_t count = strip_field("count"), density = strip_field("density"),
+              velocity_x = strip_field("velocity_x"), temperature = strip_field("temperature");
+};
+constexpr bool kPistonFrame = true;  // strip_values: positions from the piston face
 
 /// Calls a function at fixed absolute times (snapshots, grids, regrids).
 class AtTimes : public SystemEvent {
@@ -74,313 +79,317 @@ std::vector<double> evenly(double t0, double dt, std::size_t n) {
 }  // namespace
 
 namespace {
-nlohmann::json run_shock_local(const Config& cfg, const RunOptions& opt, io::OutputDir& dir);
-}
 
-nlohmann::json run_shock(const Config& cfg, const RunOptions& opt, io::OutputDir& dir) {
-  if (parallel::size() == 1) return run_shock_local(cfg, opt, dir);
-  // MPI: each rank runs a contiguous block of realizations into a scratch directory; rank 0
-  // merges them (exact, order-independent reduction) into the one-process files.
-  namespace fs = std::filesystem;
-  const std::int64_t first = opt.first_realization;
-  const std::int64_t end =
-      opt.end_realization < 0 ? cfg.integer("run.realizations") : opt.end_realization;
-  long long a = 0, b = 0;
-  parallel::my_block(first, end, a, b);
-  auto scratch = [&](int r) { return dir.path() / (".rank" + std::to_string(r)); };
-  if (b > a) {
-    io::OutputDir sd(scratch(parallel::rank()));
-    RunOptions mine = opt;
-    mine.first_realization = a;
-    mine.end_realization = b;
-    mine.progress = parallel::rank() == 0 ? opt.progress : ProgressMode::Off;
-    const nlohmann::json s = run_shock_local(cfg, mine, sd);
-    io::write_text_atomic(sd.file("summary.json"), s.dump());
-    sd.keep();
-  }
-  parallel::barrier();
-  nlohmann::json result;
-  if (parallel::rank() == 0) {
-    ShockEnsemble all;
-    for (int r = 0; r < parallel::size(); ++r)
-      if (fs::exists(scratch(r) / "fields.h5"))
-        all.merge(load_shock_ensemble(scratch(r).string(), cfg));
-    for (int r = 0; r < parallel::size(); ++r) fs::remove_all(scratch(r));
-    result = write_shock_outputs(cfg, all, dir);
-  }
-  parallel::barrier();
-  return result;
-}
+/// scenario = "shock" on the driver (scenario/driver.hpp): thermalize with the piston at rest,
+/// then drive it; the drive phase has canonical points (its regrids), where a checkpointed
+/// realization saves its state and resumes from.
+class Shock {
+ public:
+  static constexpr const char* kName = "shock";
+  using Realization = ShockRealization;
+  using Ensemble = ShockEnsemble;
 
-namespace {
-nlohmann::json run_shock_local(const Config& cfg, const RunOptions& opt, io::OutputDir& dir) {
-  const SystemGeometry g = geometry_from(cfg);
-  const double up = cfg.real("piston.speed");
-  const double t_th = cfg.real("run.thermalize");
-  const double disp = cfg.real("run.piston_displacement");
-  const double duration = disp > 0 ? disp / up : cfg.real("run.duration");
-  const double dt = cfg.real("sampling.interval");
-  const double w = cfg.real("sampling.strip_width");
-  const auto samples = static_cast<std::size_t>(std::floor(duration / dt + 1e-9)) + 1;
+  explicit Shock(const Config& cfg);
+  const Config& config() const { return cfg_; }
+  Realization prepare(std::int64_t k) const {
+    Realization r;
+    r.index = k;
+    // The observables of observe.list over the driven phase (built before a checkpoint loads).
+    r.observables = make_shock_observables(cfg_, setup_, k);
+    return r;
+  }
+  Ensemble ensemble() const {
+    Ensemble e;
+    e.setup = setup_;
+    return e;
+  }
+  void run(Realization& r, const RealizationContext& ctx) const;
+  void absorb(Ensemble& e, const std::filesystem::path& part) const {
+    e.merge(load_shock_ensemble(part.string(), cfg_));
+  }
+  nlohmann::json write(const Ensemble& e, io::OutputDir& dir) const {
+    return write_shock_outputs(cfg_, e, dir);
+  }
+
+ private:
+  /// Per sample: the shock front, the peak temperature and the temperature at the piston
+  /// (NaN for the samples a halted run did not take).
+  void add_series(Realization& r, std::size_t taken) const;
+  /// The realization's scalars measured on its strips at the end (and its own late D).
+  void add_end_state(Realization& r, std::size_t taken) const;
+
+  const Config& cfg_;
+  SystemGeometry g_;
+  ShockSetup setup_;
+  double up_, t_th_, duration_, dt_, w_;
+  std::size_t samples_;
+  double regrid_;  // tau1 between regrids (0: none)
+  std::int64_t snapshot_realizations_;
+  double gcell_, ustar_, stop_fraction_;
+  double min_count_;  // half the disks a strip holds at the initial density
+  ReferenceState ref_;
+  double bin_;  // density profile bins of the regrids (lambda1)
+  StripFieldIndex field_;
+};
+
+Shock::Shock(const Config& cfg)
+    : cfg_(cfg),
+      g_(geometry_from(cfg)),
+      setup_(ShockSetup::from(cfg)),
+      up_(cfg.real("piston.speed")),
+      t_th_(cfg.real("run.thermalize")),
+      duration_(setup_.duration),
+      dt_(cfg.real("sampling.interval")),
+      w_(cfg.real("sampling.strip_width")),
+      samples_(setup_.samples),
+      snapshot_realizations_(cfg.integer("sampling.snapshot_realizations")),
+      gcell_(cfg.real("sampling.grid_cell")),
+      ustar_(cfg.real("collision.threshold")),
+      stop_fraction_(cfg.real("run.stop_front_fraction")),
+      min_count_(0.5 * g_.number_density * w_ * g_.ly),
+      ref_{g_.number_density, g_.packing_fraction, 0.5, g_.ly},
+      bin_(std::max(4 * g_.diameter, 0.5)) {
   // Regrids (tau1 apart): by default whenever the elastic shock front has moved 2 lambda1 in
   // the piston frame (0.185 tau1 in the headline case, 1.9 tau1 at u_p = 1). None with the
   // piston at rest.
   const double regrid_set = cfg.real("neighbour.regrid_interval");
-  const double regrid =
-      regrid_set > 0 ? regrid_set : default_regrid_interval(up, g.packing_fraction);
-  const auto snap_real = cfg.integer("sampling.snapshot_realizations");
-  const double gcell = cfg.real("sampling.grid_cell");
-  const double ustar = cfg.real("collision.threshold");
-  const double stop_fraction = cfg.real("run.stop_front_fraction");
-  // Half the disks a strip holds at the initial density: below that a strip is partly empty.
-  const double min_count = 0.5 * g.number_density * w * g.ly;
-  const ReferenceState ref{g.number_density, g.packing_fraction, 0.5, g.ly};
-  const std::int64_t first = opt.first_realization;
-  const std::int64_t end =
-      opt.end_realization < 0 ? cfg.integer("run.realizations") : opt.end_realization;
-
-  const double bin = std::max(4 * g.diameter, 0.5);  // density profile bins of the regrids
-  Checkpoint* const ck = opt.checkpoint;
-  const ShockSetup setup = ShockSetup::from(cfg);
-
-  auto one = [&](std::int64_t k) {
-    ShockRealization r;
-    // The observables of observe.list over the driven phase (built before a checkpoint loads).
-    r.observables = make_shock_observables(cfg, setup, k);
-    if (ck) {
-      if (ck->load_done(k, r)) return r;
-      throw_if_stopped();
-    }
-    r.index = k;
-    const auto seed = realization_seed(static_cast<std::uint64_t>(cfg.integer("run.seed")),
-                                       static_cast<std::uint64_t>(k));
-    auto start = std::chrono::steady_clock::now();
-    auto sim = make_simulation(cfg, seed);
-    // Times in a collapse message: since the piston started (negative in the thermalization).
-    CollapseGuard guard = make_collapse_guard(cfg, g.n, t_th, "realization " + std::to_string(k));
-    sim->set_observer(&guard);
-    OverlapAudit audit(opt.check, dt, dt);
-    ProgressLine progress(opt.progress, 0.0, t_th + duration,
-                          std::min(dt, 0.01 * (t_th + duration)), "shock");
-    StripSampler strips(t_th, dt, samples, w, g.lx);
-    // Checkpoints are taken at canonical points (scenario/checkpoint.hpp): the regrids.
-    std::function<void(Simulation&)> at_canonical = [](Simulation&) {};
-    AtTimes regridder(
-        regrid > 0 ? evenly(t_th + regrid, regrid, static_cast<std::size_t>(duration / regrid))
-                   : std::vector<double>{},
-        [&](Simulation& s, std::size_t) {
-          s.regrid_profile(bin);
-          at_canonical(s);
-        });
-    const bool keep = k < snap_real;  // the first realizations of the whole ensemble
-    std::vector<double> snap_t, grid_t;
-    if (keep) {
-      for (double t : cfg.reals("sampling.snapshot_times"))
-        if (t <= duration) snap_t.push_back(t_th + t);
-      for (double t : cfg.reals("sampling.grid_times"))
-        if (t <= duration) grid_t.push_back(t_th + t);
-    }
-    AtTimes snapper(snap_t, [&](Simulation& s, std::size_t) {
-      ShockFrame f{s.time() - t_th, s.piston_position(), {}, {}, {}, {}};
-      for (const Disk& a : s.disks()) {
-        f.x.push_back(a.x);
-        f.y.push_back(a.y);
-        f.vx.push_back(a.vx);
-        f.vy.push_back(a.vy);
-      }
-      r.frames.push_back(std::move(f));
-    });
-    AtTimes gridder(grid_t, [&](Simulation& s, std::size_t) {
-      ShockGrid gr{s.time() - t_th,
-                   static_cast<std::size_t>(std::ceil(g.lx / gcell)),
-                   static_cast<std::size_t>(std::ceil(g.ly / gcell)),
-                   {},
-                   {},
-                   {}};
-      std::vector<double> cnt(gr.nx * gr.ny, 0.0), sx(cnt), sy(cnt);
-      for (const Disk& a : s.disks()) {
-        const auto i =
-            std::min<std::size_t>(gr.nx - 1, static_cast<std::size_t>(std::max(0.0, a.x / gcell)));
-        const auto j =
-            std::min<std::size_t>(gr.ny - 1, static_cast<std::size_t>(std::max(0.0, a.y / gcell)));
-        cnt[j * gr.nx + i] += 1;
-        sx[j * gr.nx + i] += a.vx;
-        sy[j * gr.nx + i] += a.vy;
-      }
-      const double per_cell = g.number_density * gcell * gcell;
-      gr.density.resize(cnt.size());
-      gr.ux.assign(cnt.size(), kNaN);
-      gr.uy.assign(cnt.size(), kNaN);
-      for (std::size_t c = 0; c < cnt.size(); ++c) {
-        gr.density[c] = cnt[c] / per_cell;
-        if (cnt[c] > 0) {
-          gr.ux[c] = sx[c] / cnt[c];
-          gr.uy[c] = sy[c] / cnt[c];
-        }
-      }
-      r.grids.push_back(std::move(gr));
-    });
-    // Packing fraction per disk in one transverse cell (w x Ly/ny): eta = count * this.
-    const double cell_h = g.ly / std::max(2.0, std::floor(g.ly / gcell));
-    TransverseSampler transverse(t_th, dt, samples, w, gcell, g.lx, g.ly, up, min_count,
-                                 g.packing_fraction / (g.number_density * w * cell_h));
-    double e0 = 0.0;
-    VelocityMoments thermalized;  // at the end of the thermalization
-    std::size_t chunk = 0;        // the sample the stop_fraction loop is running up to
-    // The realization's state beyond the engine, in one visitor for saving and loading.
-    auto state = [&](auto& ar) {
-      double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      ar(e0, thermalized.kurtosis, thermalized.kurtosis_stderr, chunk, wall, audit, strips,
-         transverse, regridder, snapper, gridder, r.frames, r.grids);
-      serialize_observables(ar, r.observables);
-      if constexpr (std::decay_t<decltype(ar)>::loading)
-        start = std::chrono::steady_clock::now() -
-                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                    std::chrono::duration<double>(wall));
-    };
-    CheckpointCadence cadence;
-    if (ck && regrid > 0)
-      at_canonical = [&](Simulation& s) {
-        if (!cadence.due(*ck)) return;
-        io::OutArchive ar;
-        ar(s.save_state());
-        state(ar);
-        ck->save_partial(k, ar);
-        cadence.saved();
-        throw_if_stopped();
-      };
-    // Thermalization (and a piston phase without regrids) has no canonical points: it can only
-    // stop, and a resume starts the realization over.
-    StopPoll stop_poll(ck != nullptr, dt, dt);
-    std::optional<io::InArchive> resumed;
-    if (ck) resumed = ck->load_partial(k);
-    if (resumed) {
-      EngineState es;
-      (*resumed)(es);
-      sim->load_state(es);
-      state(*resumed);
-      resumed->expect_end();
-    } else {
-      {
-        SystemEvent* sys[] = {&audit, &progress, &stop_poll};
-        sim->run_until(t_th, sys);
-      }
-      sim->reset_counters();
-      e0 = sim->kinetic_energy();
-      thermalized = velocity_moments(sim->disks());
-      sim->set_piston_speed(up);
-      if (regrid > 0) {
-        sim->regrid_profile(bin);
-        at_canonical(*sim);
-      }
-    }
-    std::vector<CollisionObserver*> watching = {&strips, &guard};
-    std::vector<SystemEvent*> sys = {&strips,  &transverse, &regridder, &snapper,
-                                     &gridder, &audit,      &progress};
-    for (const auto& o : r.observables) {
-      if (CollisionObserver* c = o->collision_observer()) watching.push_back(c);
-      if (SystemEvent* e = o->system_event()) sys.push_back(e);
-    }
-    ObserverList observers(std::move(watching));
-    sim->set_observer(&observers);
-    if (regrid <= 0) sys.push_back(&stop_poll);
-    std::size_t taken = samples;
-    if (stop_fraction > 0) {
-      // Halt once the front (lab frame) passes stop_fraction of the box: sample by sample.
-      std::vector<double> u, cnt;
-      for (; chunk < samples; ++chunk) {
-        sim->run_until(t_th + static_cast<double>(chunk) * dt + 1e-9 * dt, sys);
-        strip_values(strips.record(), chunk, ref, w, true, kU, u);
-        strip_values(strips.record(), chunk, ref, w, true, kCount, cnt);
-        const double front = shock_front(u, cnt, up, w, min_count);
-        if (std::isfinite(front) && front + sim->piston_position() > stop_fraction * g.lx) {
-          taken = chunk + 1;
-          break;
-        }
-      }
-    }
-    if (taken == samples) sim->run_until(t_th + duration + 1e-12, sys);
-    if (opt.check) audit.execute(*sim);
-    for (const auto& o : r.observables) o->finish(*sim);
-    const auto& c = sim->counters();
-    const double e1 = sim->kinetic_energy();
-    r.strips = strips.take();
-    r.strips.truncate(taken);  // a halted run's untaken samples: freed (kept results stay small)
-    r.transverse = transverse.take();
-    // Per-sample shock front, peak temperature and temperature at the piston.
-    std::vector<double> u, cnt, T;
-    for (std::size_t s = 0; s < samples; ++s) {
-      if (s >= taken) {
-        r.front.push_back(kNaN);
-        r.peak_t.push_back(kNaN);
-        r.piston_t.push_back(kNaN);
-        continue;
-      }
-      strip_values(r.strips, s, ref, w, true, kU, u);
-      strip_values(r.strips, s, ref, w, true, kCount, cnt);
-      strip_values(r.strips, s, ref, w, true, kT, T);
-      r.front.push_back(shock_front(u, cnt, up, w, min_count));
-      double peak = kNaN;
-      for (double v : T)
-        if (std::isfinite(v) && !(v <= peak)) peak = v;
-      r.peak_t.push_back(peak);
-      r.piston_t.push_back(T.empty() ? kNaN : T[0]);
-    }
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    auto& sc = r.scalars;
-    sc["collisions"] = static_cast<double>(c.collisions);
-    sc["activated_collisions"] = static_cast<double>(c.activated_collisions);
-    sc["energy_dissipated"] = c.energy_dissipated;
-    sc["piston_work"] = c.piston_work;
-    sc["energy_residual"] = (e1 - e0 + c.energy_dissipated - c.piston_work) / std::max(e1, e0);
-    sc["wall_seconds"] = wall;
-    sc["collisions_per_second"] = static_cast<double>(c.collisions) / std::max(wall, 1e-9);
-    sc["overlap_problems"] = static_cast<double>(audit.problems());
-    sc["thermalized_velocity_kurtosis"] = thermalized.kurtosis;
-    sc["thermalized_velocity_kurtosis_sampling_stderr"] = thermalized.kurtosis_stderr;
-    // Late shock speed of this realization (lab frame: distance from piston + piston path).
-    std::vector<double> lab(samples);
-    for (std::size_t s = 0; s < samples; ++s) lab[s] = r.front[s] + up * r.strips.time[s];
-    double d, de;
-    bool reached = false;
-    const std::size_t from = fit_window(lab, g.lx, reached);
-    fit_line(r.strips.time, lab, from, d, de);
-    sc["shock_speed"] = d;
-    sc["front_reached_far_wall"] = reached ? 1.0 : 0.0;
-    // End state next to the piston and on the plateau between piston and shock (final sample).
-    std::vector<double> rho;
-    strip_values(r.strips, taken - 1, ref, w, true, kDensity, rho);
-    strip_values(r.strips, taken - 1, ref, w, true, kT, T);
-    sc["end_time"] = r.strips.time[taken - 1];
-    sc["density_ratio_piston"] = rho[0];
-    // T next to the piston (u_rms1^2; T1 = 1/2) over E_A = u*^2 / 2.
-    sc["piston_kinetic_energy_over_activation"] =
-        ustar > 0 ? (0.5 * T[0]) / (0.5 * ustar * ustar) : kNaN;
-    const double front = r.front[taken - 1];
-    double pr = 0, pt = 0, pn = 0;
-    if (std::isfinite(front))
-      // The plateau: gas shocked in the second half of the run, clear of the formation layer
-      // at the piston (shocked while the shock was still forming) and of the front itself.
-      for (auto s = static_cast<std::size_t>(0.4 * front / w);
-           (static_cast<double>(s) + 1) * w < 0.8 * front; ++s) {
-        if (!std::isfinite(T[s])) continue;
-        pr += rho[s];
-        pt += T[s];
-        pn += 1;
-      }
-    sc["post_shock_density_ratio"] = pn > 0 ? pr / pn : kNaN;
-    sc["post_shock_temperature_ratio"] = pn > 0 ? pt / pn : kNaN;
-    for (const auto& o : r.observables) o->scalars(sc);
-    if (ck) ck->save_done(k, r);
-    return r;
-  };
-  // Ordered reduction: realization k is folded in only after k-1, whatever the thread count.
-  ShockEnsemble ensemble;
-  run_ensemble_ordered<ShockRealization>(
-      first, end, opt.jobs, one, [&](ShockRealization&& r) { ensemble.fold(std::move(r), setup); });
-  return write_shock_outputs(cfg, ensemble, dir);
+  regrid_ = regrid_set > 0 ? regrid_set : default_regrid_interval(up_, g_.packing_fraction);
 }
+
+void Shock::run(Realization& r, const RealizationContext& ctx) const {
+  const std::int64_t k = ctx.index;
+  Checkpoint* const ck = ctx.checkpoint();
+  auto start = std::chrono::steady_clock::now();
+  auto sim = make_simulation(cfg_, ctx.seed);
+  // Times in a collapse message: since the piston started (negative in the thermalization).
+  CollapseGuard guard = make_collapse_guard(cfg_, g_.n, t_th_, "realization " + std::to_string(k));
+  sim->set_observer(&guard);
+  // Thermalization (and a piston phase without regrids) has no canonical points: it can only
+  // stop, and a resume starts the realization over.
+  PhaseWatch watch(ctx, 0.0, t_th_ + duration_, dt_, dt_, kName);
+  StripSampler strips(t_th_, dt_, samples_, w_, g_.lx);
+  // Checkpoints are taken at canonical points (scenario/checkpoint.hpp): the regrids.
+  std::function<void(Simulation&)> at_canonical = [](Simulation&) {};
+  AtTimes regridder(
+      regrid_ > 0 ? evenly(t_th_ + regrid_, regrid_, static_cast<std::size_t>(duration_ / regrid_))
+                  : std::vector<double>{},
+      [&](Simulation& s, std::size_t) {
+        s.regrid_profile(bin_);
+        at_canonical(s);
+      });
+  const bool keep = k < snapshot_realizations_;  // the first realizations of the whole ensemble
+  std::vector<double> snap_t, grid_t;
+  if (keep) {
+    for (double t : cfg_.reals("sampling.snapshot_times"))
+      if (t <= duration_) snap_t.push_back(t_th_ + t);
+    for (double t : cfg_.reals("sampling.grid_times"))
+      if (t <= duration_) grid_t.push_back(t_th_ + t);
+  }
+  AtTimes snapper(snap_t, [&](Simulation& s, std::size_t) {
+    ShockFrame f{s.time() - t_th_, s.piston_position(), {}, {}, {}, {}};
+    for (const Disk& a : s.disks()) {
+      f.x.push_back(a.x);
+      f.y.push_back(a.y);
+      f.vx.push_back(a.vx);
+      f.vy.push_back(a.vy);
+    }
+    r.frames.push_back(std::move(f));
+  });
+  AtTimes gridder(grid_t, [&](Simulation& s, std::size_t) {
+    ShockGrid gr{s.time() - t_th_,
+                 static_cast<std::size_t>(std::ceil(g_.lx / gcell_)),
+                 static_cast<std::size_t>(std::ceil(g_.ly / gcell_)),
+                 {},
+                 {},
+                 {}};
+    std::vector<double> cnt(gr.nx * gr.ny, 0.0), sx(cnt), sy(cnt);
+    for (const Disk& a : s.disks()) {
+      const auto i =
+          std::min<std::size_t>(gr.nx - 1, static_cast<std::size_t>(std::max(0.0, a.x / gcell_)));
+      const auto j =
+          std::min<std::size_t>(gr.ny - 1, static_cast<std::size_t>(std::max(0.0, a.y / gcell_)));
+      cnt[j * gr.nx + i] += 1;
+      sx[j * gr.nx + i] += a.vx;
+      sy[j * gr.nx + i] += a.vy;
+    }
+    const double per_cell = g_.number_density * gcell_ * gcell_;
+    gr.density.resize(cnt.size());
+    gr.ux.assign(cnt.size(), kNaN);
+    gr.uy.assign(cnt.size(), kNaN);
+    for (std::size_t c = 0; c < cnt.size(); ++c) {
+      gr.density[c] = cnt[c] / per_cell;
+      if (cnt[c] > 0) {
+        gr.ux[c] = sx[c] / cnt[c];
+        gr.uy[c] = sy[c] / cnt[c];
+      }
+    }
+    r.grids.push_back(std::move(gr));
+  });
+  // Packing fraction per disk in one transverse cell (w x Ly/ny): eta = count * this.
+  const double cell_h = g_.ly / std::max(2.0, std::floor(g_.ly / gcell_));
+  TransverseSampler transverse(t_th_, dt_, samples_, w_, gcell_, g_.lx, g_.ly, up_, min_count_,
+                               g_.packing_fraction / (g_.number_density * w_ * cell_h));
+  double e0 = 0.0;
+  VelocityMoments thermalized;  // at the end of the thermalization
+  std::size_t chunk = 0;        // the sample the stop_fraction loop is running up to
+  // The realization's state beyond the engine, in one visitor for saving and loading.
+  auto state = [&](auto& ar) {
+    double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ar(e0, thermalized.kurtosis, thermalized.kurtosis_stderr, chunk, wall, watch.audit, strips,
+       transverse, regridder, snapper, gridder, r.frames, r.grids);
+    serialize_observables(ar, r.observables);
+    if constexpr (std::decay_t<decltype(ar)>::loading)
+      start = std::chrono::steady_clock::now() -
+              std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                  std::chrono::duration<double>(wall));
+  };
+  CheckpointCadence cadence;
+  if (ck && regrid_ > 0)
+    at_canonical = [&](Simulation& s) {
+      if (!cadence.due(*ck)) return;
+      io::OutArchive ar;
+      ar(s.save_state());
+      state(ar);
+      ck->save_partial(k, ar);
+      cadence.saved();
+      throw_if_stopped();
+    };
+  std::optional<io::InArchive> resumed;
+  if (ck) resumed = ck->load_partial(k);
+  if (resumed) {
+    EngineState es;
+    (*resumed)(es);
+    sim->load_state(es);
+    state(*resumed);
+    resumed->expect_end();
+  } else {
+    // ---- phase 1: thermalize, the piston at rest
+    const Thermalized th = thermalize(*sim, t_th_, watch);
+    e0 = th.kinetic_energy;
+    thermalized = th.moments;
+    sim->set_piston_speed(up_);
+    if (regrid_ > 0) {
+      sim->regrid_profile(bin_);
+      at_canonical(*sim);
+    }
+  }
+  // ---- phase 2: drive the piston
+  std::vector<CollisionObserver*> watching = {&strips, &guard};
+  std::vector<SystemEvent*> sys = {&strips,  &transverse,  &regridder,     &snapper,
+                                   &gridder, &watch.audit, &watch.progress};
+  for (const auto& o : r.observables) {
+    if (CollisionObserver* c = o->collision_observer()) watching.push_back(c);
+    if (SystemEvent* e = o->system_event()) sys.push_back(e);
+  }
+  ObserverList observers(std::move(watching));
+  sim->set_observer(&observers);
+  if (regrid_ <= 0) sys.push_back(&watch.stop);
+  std::size_t taken = samples_;
+  if (stop_fraction_ > 0) {
+    // Halt once the front (lab frame) passes stop_fraction of the box: sample by sample.
+    std::vector<double> u, cnt;
+    for (; chunk < samples_; ++chunk) {
+      sim->run_until(t_th_ + static_cast<double>(chunk) * dt_ + 1e-9 * dt_, sys);
+      strip_values(strips.record(), chunk, ref_, w_, kPistonFrame, field_.velocity_x, u);
+      strip_values(strips.record(), chunk, ref_, w_, kPistonFrame, field_.count, cnt);
+      const double front = shock_front(u, cnt, up_, w_, min_count_);
+      if (std::isfinite(front) && front + sim->piston_position() > stop_fraction_ * g_.lx) {
+        taken = chunk + 1;
+        break;
+      }
+    }
+  }
+  if (taken == samples_) sim->run_until(t_th_ + duration_ + 1e-12, sys);
+  if (ctx.options.check) watch.audit.execute(*sim);
+  for (const auto& o : r.observables) o->finish(*sim);
+  const auto& c = sim->counters();
+  const double e1 = sim->kinetic_energy();
+  r.strips = strips.take();
+  r.strips.truncate(taken);  // a halted run's untaken samples: freed (kept results stay small)
+  r.transverse = transverse.take();
+  add_series(r, taken);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  auto& sc = r.scalars;
+  sc["collisions"] = static_cast<double>(c.collisions);
+  sc["activated_collisions"] = static_cast<double>(c.activated_collisions);
+  sc["energy_dissipated"] = c.energy_dissipated;
+  sc["piston_work"] = c.piston_work;
+  sc["energy_residual"] = (e1 - e0 + c.energy_dissipated - c.piston_work) / std::max(e1, e0);
+  sc["wall_seconds"] = wall;
+  sc["collisions_per_second"] = static_cast<double>(c.collisions) / std::max(wall, 1e-9);
+  sc["overlap_problems"] = static_cast<double>(watch.audit.problems());
+  add_thermalized_scalars(sc, Thermalized{.kinetic_energy = e0, .moments = thermalized});
+  add_end_state(r, taken);
+  for (const auto& o : r.observables) o->scalars(sc);
+}
+
+void Shock::add_series(Realization& r, std::size_t taken) const {
+  std::vector<double> u, cnt, T;
+  for (std::size_t s = 0; s < samples_; ++s) {
+    if (s >= taken) {
+      r.front.push_back(kNaN);
+      r.peak_t.push_back(kNaN);
+      r.piston_t.push_back(kNaN);
+      continue;
+    }
+    strip_values(r.strips, s, ref_, w_, kPistonFrame, field_.velocity_x, u);
+    strip_values(r.strips, s, ref_, w_, kPistonFrame, field_.count, cnt);
+    strip_values(r.strips, s, ref_, w_, kPistonFrame, field_.temperature, T);
+    r.front.push_back(shock_front(u, cnt, up_, w_, min_count_));
+    double peak = kNaN;
+    for (double v : T)
+      if (std::isfinite(v) && !(v <= peak)) peak = v;
+    r.peak_t.push_back(peak);
+    r.piston_t.push_back(T.empty() ? kNaN : T[0]);
+  }
+}
+
+void Shock::add_end_state(Realization& r, std::size_t taken) const {
+  auto& sc = r.scalars;
+  // Late shock speed of this realization (lab frame: distance from piston + piston path).
+  std::vector<double> lab(samples_);
+  for (std::size_t s = 0; s < samples_; ++s) lab[s] = r.front[s] + up_ * r.strips.time[s];
+  double d, de;
+  bool reached = false;
+  const std::size_t from = fit_window(lab, g_.lx, reached);
+  fit_line(r.strips.time, lab, from, d, de);
+  sc["shock_speed"] = d;
+  sc["front_reached_far_wall"] = reached ? 1.0 : 0.0;
+  // End state next to the piston and on the plateau between piston and shock (final sample).
+  std::vector<double> rho, T;
+  strip_values(r.strips, taken - 1, ref_, w_, kPistonFrame, field_.density, rho);
+  strip_values(r.strips, taken - 1, ref_, w_, kPistonFrame, field_.temperature, T);
+  sc["end_time"] = r.strips.time[taken - 1];
+  sc["density_ratio_piston"] = rho[0];
+  // T next to the piston (u_rms1^2; T1 = 1/2) over E_A = u*^2 / 2.
+  sc["piston_kinetic_energy_over_activation"] =
+      ustar_ > 0 ? (0.5 * T[0]) / (0.5 * ustar_ * ustar_) : kNaN;
+  const double front = r.front[taken - 1];
+  double pr = 0, pt = 0, pn = 0;
+  if (std::isfinite(front))
+    // The plateau: gas shocked in the second half of the run, clear of the formation layer
+    // at the piston (shocked while the shock was still forming) and of the front itself.
+    for (auto s = static_cast<std::size_t>(0.4 * front / w_);
+         (static_cast<double>(s) + 1) * w_ < 0.8 * front; ++s) {
+      if (!std::isfinite(T[s])) continue;
+      pr += rho[s];
+      pt += T[s];
+      pn += 1;
+    }
+  sc["post_shock_density_ratio"] = pn > 0 ? pr / pn : kNaN;
+  sc["post_shock_temperature_ratio"] = pn > 0 ? pt / pn : kNaN;
+}
+
 }  // namespace
+
+nlohmann::json run_shock(const Config& cfg, const RunOptions& opt, io::OutputDir& dir) {
+  return drive(Shock(cfg), opt, dir);
+}
+
+nlohmann::json merge_shock(const Config& cfg, const std::vector<std::filesystem::path>& parts,
+                           io::OutputDir& dir) {
+  return merge_parts(Shock(cfg), parts, dir);
+}
 
 }  // namespace hardshock

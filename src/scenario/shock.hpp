@@ -5,6 +5,7 @@
 // Writes DIR/fields.h5 and DIR/snapshots.h5 and returns the summary.
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "io/atomic_file.hpp"
 #include "io/config.hpp"
@@ -14,5 +15,8 @@
 namespace hardshock {
 
 nlohmann::json run_shock(const Config& cfg, const RunOptions& opt, io::OutputDir& dir);
+/// `hardshock merge` of shock parts (run directories of disjoint realizations of `cfg`).
+nlohmann::json merge_shock(const Config& cfg, const std::vector<std::filesystem::path>& parts,
+                           io::OutputDir& dir);
 
 }  // namespace hardshock

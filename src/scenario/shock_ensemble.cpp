@@ -4,9 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <limits>
-#include <numeric>
 #include <sstream>
 
 #include "analysis/far_wall.hpp"
@@ -15,6 +13,7 @@
 #include "io/provenance.hpp"
 #include "observe/registry.hpp"
 #include "physics/initial_state.hpp"
+#include "scenario/ensemble.hpp"
 #include "scenario/setup.hpp"
 #include "scenario/summary_stats.hpp"
 
@@ -29,12 +28,22 @@ bool is_wall_clock(const std::string& key) {
   return key == "wall_seconds" || key == "collisions_per_second";
 }
 
-const char* const kSeries[] = {"front_position",  "peak_temperature",    "piston_temperature",
-                               "excess_variance", "dominant_wavelength", "zone_width",
-                               "spectrum"};
-const char* const kSeriesUnits[] = {"lambda1 from the piston face",          "T/T1",    "T/T1",
-                                    "1 (relative density variance)",         "lambda1", "lambda1",
-                                    "1 (relative density variance per mode)"};
+// The per-realization series of the mergeable state (fields.h5 ensemble_state/NAME,
+// [realization][sample]; the spectrum [realization][sample * modes]).
+struct SeriesEntry {
+  const char* name;
+  const char* units;
+  std::vector<std::vector<double>> ShockEnsemble::*rows;
+};
+const SeriesEntry kSeries[] = {
+    {"front_position", "lambda1 from the piston face", &ShockEnsemble::fronts},
+    {"peak_temperature", "T/T1", &ShockEnsemble::peaks},
+    {"piston_temperature", "T/T1", &ShockEnsemble::pistons},
+    {"excess_variance", "1 (relative density variance)", &ShockEnsemble::tvar},
+    {"dominant_wavelength", "lambda1", &ShockEnsemble::twave},
+    {"zone_width", "lambda1", &ShockEnsemble::tzone},
+    {"spectrum", "1 (relative density variance per mode)", &ShockEnsemble::spectra},
+};
 
 // Units of the per-realization scalars (summary.json keys) as stored in ensemble_state.
 std::string scalar_units(const std::string& key) {
@@ -49,12 +58,6 @@ std::string scalar_units(const std::string& key) {
   return "1";
 }
 
-std::vector<std::vector<double>>* series_of(ShockEnsemble& e, int k) {
-  std::vector<std::vector<double>>* all[] = {&e.fronts, &e.peaks, &e.pistons, &e.tvar,
-                                             &e.twave,  &e.tzone, &e.spectra};
-  return all[k];
-}
-
 std::vector<double> flatten(const std::vector<std::vector<double>>& rows) {
   std::vector<double> flat;
   for (const auto& r : rows) flat.insert(flat.end(), r.begin(), r.end());
@@ -67,13 +70,12 @@ void save_state(io::h5::File& f, const ShockEnsemble& e) {
   const std::size_t R = e.index.size();
   f.create_dataset<std::int64_t>("ensemble_state/index", {R}, e.index)
       .set_attr("units", "1 (realization index)");
-  ShockEnsemble& m = const_cast<ShockEnsemble&>(e);
-  for (int k = 0; k < 7; ++k) {
-    const auto& rows = *series_of(m, k);
+  for (const SeriesEntry& series : kSeries) {
+    const auto& rows = e.*series.rows;
     const std::size_t cols = rows.empty() ? 0 : rows.front().size();
-    f.create_dataset<double>(std::string("ensemble_state/") + kSeries[k], {R, cols}, flatten(rows),
+    f.create_dataset<double>(std::string("ensemble_state/") + series.name, {R, cols}, flatten(rows),
                              z)
-        .set_attr("units", kSeriesUnits[k]);
+        .set_attr("units", series.units);
   }
   if (!e.scalars.empty())
     for (const auto& [key, _] : e.scalars.front()) {
@@ -186,7 +188,8 @@ std::vector<std::unique_ptr<Observable>> make_shock_observables(const Config& cf
   return make_observables(cfg, "shock", s.observable_setup(realization));
 }
 
-void ShockEnsemble::fold(ShockRealization&& r, const ShockSetup& s) {
+void ShockEnsemble::fold(ShockRealization&& r) {
+  const ShockSetup& s = setup;
   if (piston.samples() == 0) {
     piston = StripFields(r.strips.samples, r.strips.strips);
     lab = StripFields(r.strips.samples, r.strips.strips);
@@ -228,28 +231,11 @@ void ShockEnsemble::merge(ShockEnsemble&& o) {
   lab.merge(o.lab);
   piston.set_realizations(index.size() + o.index.size());
   lab.set_realizations(index.size() + o.index.size());
-  // Concatenate, then order every per-realization list by realization index.
-  std::vector<std::int64_t> all = index;
-  all.insert(all.end(), o.index.begin(), o.index.end());
-  std::vector<std::size_t> order(all.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return all[a] < all[b]; });
-  for (std::size_t q = 1; q < order.size(); ++q)
-    if (all[order[q]] == all[order[q - 1]])
-      throw std::runtime_error("merge: realization " + std::to_string(all[order[q]]) +
-                               " appears twice");
-  auto reorder = [&](auto& mine, auto& theirs) {
-    auto cat = mine;
-    cat.insert(cat.end(), std::make_move_iterator(theirs.begin()),
-               std::make_move_iterator(theirs.end()));
-    mine.clear();
-    for (std::size_t q : order) mine.push_back(std::move(cat[q]));
-  };
-  for (int k = 0; k < 7; ++k) reorder(*series_of(*this, k), *series_of(o, k));
-  reorder(scalars, o.scalars);
-  index.clear();
-  for (std::size_t q : order) index.push_back(all[q]);
+  // Every per-realization list in realization-index order.
+  const std::vector<std::size_t> order = merge_index(index, o.index);
+  for (const SeriesEntry& series : kSeries)
+    merge_in_order(this->*series.rows, std::move(o.*series.rows), order);
+  merge_in_order(scalars, std::move(o.scalars), order);
   for (auto& r : o.kept) kept.push_back(std::move(r));
   std::stable_sort(
       kept.begin(), kept.end(),
@@ -502,10 +488,10 @@ ShockEnsemble load_shock_ensemble(const std::string& run_dir, const Config& cfg)
   ShockEnsemble e;
   e.index = f.open_dataset("ensemble_state/index").read<std::int64_t>().data;
   const std::size_t R = e.index.size();
-  for (int k = 0; k < 7; ++k) {
-    const auto a = f.open_dataset(std::string("ensemble_state/") + kSeries[k]).read<double>();
+  for (const SeriesEntry& series : kSeries) {
+    const auto a = f.open_dataset(std::string("ensemble_state/") + series.name).read<double>();
     const std::size_t cols = a.shape.size() > 1 ? a.shape[1] : 0;
-    auto& rows = *series_of(e, k);
+    auto& rows = e.*series.rows;
     rows.assign(R, {});
     for (std::size_t r = 0; r < R; ++r)
       rows[r].assign(a.data.begin() + static_cast<std::ptrdiff_t>(r * cols),
@@ -579,7 +565,8 @@ ShockEnsemble load_shock_ensemble(const std::string& run_dir, const Config& cfg)
     }
   }
   for (auto& [k, r] : kept) e.kept.push_back(std::move(r));
-  e.observables = make_shock_observables(cfg, ShockSetup::from(cfg), -1);
+  e.setup = ShockSetup::from(cfg);
+  e.observables = make_shock_observables(cfg, e.setup, -1);
   for (const auto& o : e.observables) {
     if (!f.exists(o->name()) || !f.is_group(o->name()))
       throw std::runtime_error((dir / "fields.h5").string() + " holds no group /" + o->name() +
@@ -587,89 +574,6 @@ ShockEnsemble load_shock_ensemble(const std::string& run_dir, const Config& cfg)
     o->read(f.open_group(o->name()));
   }
   return e;
-}
-
-int merge_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  std::vector<std::string> dirs;
-  std::string out_dir;
-  bool overwrite = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--overwrite") {
-      overwrite = true;
-      continue;
-    }
-    if (args[i] == "-h" || args[i] == "--help") {
-      out << "usage: hardshock merge DIR... --out DIR [--overwrite]\n\n"
-             "Combines partial ensembles of the same config (runs made with --realizations-range,\n"
-             "e.g. the tasks of a job array) into the files one run of all their realizations\n"
-             "writes: fields.h5 and snapshots.h5 are identical to the one-run files. An --out\n"
-             "holding a finished run is refused (exit 2) unless --overwrite is given.\n";
-      return 0;
-    }
-    if (args[i] == "--out") {
-      if (i + 1 >= args.size()) {
-        err << "hardshock: option --out needs a value\n";
-        return 2;
-      }
-      out_dir = args[++i];
-    } else if (!args[i].empty() && args[i][0] == '-') {
-      err << "hardshock: option " << args[i] << " is unknown (see hardshock merge --help)\n";
-      return 2;
-    } else {
-      dirs.push_back(args[i]);
-    }
-  }
-  if (dirs.empty() || out_dir.empty()) {
-    err << "hardshock: merge needs at least one run DIR and --out DIR\n";
-    return 2;
-  }
-  if (!overwrite && fs::exists(fs::path(out_dir) / "summary.json")) {
-    err << "hardshock: option --out = " << out_dir << " holds a finished run (" << out_dir
-        << "/summary.json): allowed --overwrite to replace it, or another --out\n";
-    return 2;
-  }
-  std::string config_text;
-  try {
-    for (const auto& d : dirs) {
-      const std::string c = read_file(fs::path(d) / "config.toml");
-      if (config_text.empty())
-        config_text = c;
-      else if (c != config_text) {
-        err << "hardshock: merge: " << d << "/config.toml differs from " << dirs.front()
-            << "/config.toml: only parts of one ensemble merge\n";
-        return 2;
-      }
-    }
-  } catch (const std::exception& e) {
-    err << "hardshock: merge: " << e.what() << "\n";
-    return 2;
-  }
-  try {
-    const Config cfg = Config::load((fs::path(dirs.front()) / "config.toml").string());
-    if (cfg.string("scenario") != "shock") {
-      err << "hardshock: merge: scenario \"" << cfg.string("scenario")
-          << "\" runs do not merge (allowed: shock)\n";
-      return 2;
-    }
-    ShockEnsemble all;
-    for (const auto& d : dirs) all.merge(load_shock_ensemble(d, cfg));
-    io::OutputDir dir(out_dir);
-    nlohmann::json summary = write_shock_outputs(cfg, all, dir);
-    summary["seed"] = cfg.integer("run.seed");
-    summary["merged_from"] = dirs;
-    summary["provenance"] = io::provenance_json(config_text);
-    io::write_text_atomic(dir.file("config.toml"), config_text);
-    io::write_text_atomic(dir.file("summary.json"), summary.dump(2) + "\n");
-    dir.keep();
-    out << summary.dump(2) << "\n";
-    return 0;
-  } catch (const ConfigError& e) {
-    err << "hardshock: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    err << "hardshock: merge: " << e.what() << "\n";
-    return 2;
-  }
 }
 
 }  // namespace hardshock

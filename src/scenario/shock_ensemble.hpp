@@ -88,11 +88,12 @@ void fit_line(const std::vector<double>& t, const std::vector<double>& y, std::s
 class ShockEnsemble {
  public:
   /// Adds one realization (realizations must arrive in increasing index).
-  void fold(ShockRealization&& r, const ShockSetup& s);
+  void fold(ShockRealization&& r);
   /// Adds a partial ensemble of other realizations (disjoint indices).
   void merge(ShockEnsemble&& other);
   std::size_t realizations() const { return index.size(); }
 
+  ShockSetup setup{};  ///< of the config (ShockSetup::from), what fold reduces with
   StripFields piston, lab;
   std::vector<double> times;
   std::vector<std::int64_t> index;
@@ -112,8 +113,5 @@ nlohmann::json write_shock_outputs(const Config& cfg, const ShockEnsemble& e, io
 /// and snapshots of its kept realizations, the groups of the observables `cfg` lists). Throws
 /// std::runtime_error with the path on failure.
 ShockEnsemble load_shock_ensemble(const std::string& run_dir, const Config& cfg);
-
-/// `hardshock merge DIR... --out DIR`.
-int merge_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 }  // namespace hardshock

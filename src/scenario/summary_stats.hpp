@@ -1,17 +1,23 @@
 #pragma once
-// Ensemble mean and standard error of per-realization scalars, in realization order.
+// The summary.json side of an ensemble: ensemble mean and standard error of per-realization
+// scalars (in realization order), the run's totals, and the per-realization table a merge of
+// job-array parts reads back.
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace hardshock {
 
+using Scalars = std::map<std::string, double>;
+
 /// For every key of the per-realization objects: the mean under the key, and for more than one
 /// realization the standard error of the mean under key + "_stderr".
-inline void add_ensemble_stats(nlohmann::json& out,
-                               const std::vector<std::map<std::string, double>>& runs) {
+inline void add_ensemble_stats(nlohmann::json& out, const std::vector<Scalars>& runs) {
   if (runs.empty()) return;
   for (const auto& [key, _] : runs.front()) {
     double sum = 0;
@@ -24,6 +30,71 @@ inline void add_ensemble_stats(nlohmann::json& out,
       for (const auto& r : runs) ss += (r.at(key) - mean) * (r.at(key) - mean);
       out[key + "_stderr"] = std::sqrt(ss / (n - 1) / n);
     }
+  }
+}
+
+/// Totals, not means, for the counters a user adds up: collisions_total, wall_seconds_total,
+/// overlap_problems (every scenario's realizations report collisions, wall_seconds and
+/// overlap_problems).
+inline void add_totals(nlohmann::json& out, const std::vector<Scalars>& runs) {
+  double coll = 0, wall = 0, ovl = 0;
+  for (const auto& r : runs) {
+    coll += r.at("collisions");
+    wall += r.at("wall_seconds");
+    ovl += r.at("overlap_problems");
+  }
+  out["collisions_total"] = coll;
+  out["wall_seconds_total"] = wall;
+  out["overlap_problems"] = ovl;
+}
+
+/// Activated over all disk-disk collisions of the ensemble (0 without collisions).
+inline double activated_fraction(const std::vector<Scalars>& runs) {
+  double coll = 0, act = 0;
+  for (const auto& r : runs) {
+    coll += r.at("collisions");
+    act += r.at("activated_collisions");
+  }
+  return coll > 0 ? act / coll : 0.0;
+}
+
+/// summary.json's "per_realization" of a scenario whose per-realization results are all scalars:
+/// the realization index and every scalar by key, in realization order (exact: JSON numbers
+/// round-trip doubles; NaN is null). What `hardshock merge` reads back (read_per_realization).
+inline nlohmann::json per_realization_json(const std::vector<std::int64_t>& index,
+                                           const std::vector<Scalars>& runs) {
+  nlohmann::json per;
+  per["index"] = index;
+  if (!runs.empty())
+    for (const auto& [key, _] : runs.front()) {
+      nlohmann::json col = nlohmann::json::array();
+      for (const auto& r : runs) {
+        const double v = r.at(key);
+        col.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr));
+      }
+      per[key] = std::move(col);
+    }
+  return per;
+}
+
+/// The inverse of per_realization_json (null reads as NaN); throws std::runtime_error naming
+/// `what` when the summary has no such table.
+inline void read_per_realization(const nlohmann::json& summary, const std::string& what,
+                                 std::vector<std::int64_t>& index, std::vector<Scalars>& runs) {
+  if (!summary.contains("per_realization") || !summary["per_realization"].contains("index"))
+    throw std::runtime_error(what + " has no per_realization table (not a part of this version)");
+  const nlohmann::json& per = summary["per_realization"];
+  index = per["index"].get<std::vector<std::int64_t>>();
+  runs.assign(index.size(), {});
+  for (const auto& [key, col] : per.items()) {
+    if (key == "index") continue;
+    if (col.size() != index.size())
+      throw std::runtime_error(what + ": per_realization." + key + " has " +
+                               std::to_string(col.size()) + " entries for " +
+                               std::to_string(index.size()) + " realizations");
+    for (std::size_t q = 0; q < index.size(); ++q)
+      runs[q][key] =
+          col[q].is_number() ? col[q].get<double>() : std::numeric_limits<double>::quiet_NaN();
   }
 }
 

@@ -1,5 +1,5 @@
 // hardshock sweep: table, resumability and end-state registration.
-#include "scenario/sweep.hpp"
+#include "cli/sweep_command.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "scenario/sweep.hpp"
+#include "cli/sweep_command.hpp"
 
 #include <cmath>
 #include <filesystem>
