@@ -9,30 +9,18 @@
 #include <span>
 #include <vector>
 
+#include "stats/mean_stderr.hpp"
+
 namespace hardshock::analysis {
 
-/// Mean of the finite values; NaN if there is none.
+/// Mean of the finite values; NaN if there is none (stats/mean_stderr.hpp).
 inline double mean_of(std::span<const double> v) {
-  double s = 0, n = 0;
-  for (double x : v)
-    if (std::isfinite(x)) {
-      s += x;
-      n += 1;
-    }
-  return n > 0 ? s / n : std::numeric_limits<double>::quiet_NaN();
+  return stats::mean_stderr(v, stats::NonFinite::kSkip).mean;
 }
 
 /// sd / sqrt(n) of the finite values (independent samples); NaN if fewer than 2.
 inline double stderr_of(std::span<const double> v) {
-  const double m = mean_of(v);
-  double ss = 0, n = 0;
-  for (double x : v)
-    if (std::isfinite(x)) {
-      ss += (x - m) * (x - m);
-      n += 1;
-    }
-  if (n < 2) return std::numeric_limits<double>::quiet_NaN();
-  return std::sqrt(ss / (n - 1) / n);
+  return stats::mean_stderr(v, stats::NonFinite::kSkip).se;
 }
 
 /// Below this many realizations the error of a time average is the batch-means estimate over

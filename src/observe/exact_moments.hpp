@@ -12,6 +12,7 @@
 
 #include "io/hdf5.hpp"
 #include "observe/exact_sum.hpp"
+#include "stats/mean_stderr.hpp"
 
 namespace hardshock {
 
@@ -45,8 +46,7 @@ class ExactMoments {
   double stderr_of(std::size_t i) const {
     const auto n = static_cast<double>(n_[i]);
     if (n < 2) return std::numeric_limits<double>::quiet_NaN();
-    const double m = sum_[i].value() / n;
-    return std::sqrt(std::max(0.0, (sum2_[i].value() - n * m * m) / (n - 1)) / n);
+    return stats::stderr_from_sums(n, sum_[i].value(), sum2_[i].value());
   }
 
   /// The raw state as 64-bit words (files, checkpoints): sum and sum2 as (high, low) words of

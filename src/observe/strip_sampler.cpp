@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "stats/mean_stderr.hpp"
 #include "theory/eos.hpp"
 
 namespace hardshock {
@@ -227,9 +228,7 @@ std::vector<double> StripFields::stderr_of(std::size_t f) const {
   for (std::size_t i = 0; i < n_[f].size(); ++i) {
     const auto n = static_cast<double>(n_[f][i]);
     if (n < 2) continue;
-    const double mean = sum_[f][i].value() / n;
-    const double var = std::max(0.0, (sum2_[f][i].value() - n * mean * mean) / (n - 1));
-    e[i] = std::sqrt(var / n);
+    e[i] = stats::stderr_from_sums(n, sum_[f][i].value(), sum2_[f][i].value());
   }
   return e;
 }

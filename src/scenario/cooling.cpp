@@ -23,6 +23,7 @@
 #include "scenario/driver.hpp"
 #include "scenario/phases.hpp"
 #include "scenario/summary_stats.hpp"
+#include "stats/mean_stderr.hpp"
 #include "theory/activation.hpp"
 #include "theory/haff.hpp"
 
@@ -132,16 +133,12 @@ void mean_stderr(const std::vector<std::vector<double>>& per, std::size_t sample
                  std::vector<double>& mean, std::vector<double>& se) {
   mean.assign(samples, kNaN);
   se.assign(samples, kNaN);
-  const double n = static_cast<double>(per.size());
+  std::vector<double> column(per.size());
   for (std::size_t k = 0; k < samples; ++k) {
-    double s = 0;
-    for (const auto& v : per) s += v[k];
-    if (n > 0) mean[k] = s / n;
-    if (n > 1) {
-      double ss = 0;
-      for (const auto& v : per) ss += (v[k] - mean[k]) * (v[k] - mean[k]);
-      se[k] = std::sqrt(ss / (n - 1) / n);
-    }
+    for (std::size_t q = 0; q < per.size(); ++q) column[q] = per[q][k];
+    const stats::MeanStderr m = stats::mean_stderr(column);
+    mean[k] = m.mean;
+    se[k] = m.se;
   }
 }
 
@@ -457,10 +454,11 @@ nlohmann::json Cooling::write(const Ensemble& e, io::OutputDir& dir) const {
         auto ds =
             f.create_dataset<double>(name, {R, S}, flat, io::h5::DatasetOptions{false, 4, {}});
         ds.set_attr("units", units);
-        ds.attach_scale(tds, 1);
+        return ds;
       };
-      per_realization("temperature_per_realization", ratio, "T/T1");
-      // The mergeable state (hardshock merge): the realizations and their other series.
+      per_realization("temperature_per_realization", ratio, "T/T1").attach_scale(tds, 1);
+      // The mergeable state (hardshock merge): the realizations and their other series, by
+      // realization [index][sample] (samples as in /time).
       f.create_dataset<std::int64_t>("ensemble_state/index", {R}, e.index)
           .set_attr("units", "1 (realization index)");
       for (std::size_t i = 0; i < std::size(kStateSeries); ++i)

@@ -16,6 +16,7 @@
 #include "scenario/ensemble.hpp"
 #include "scenario/setup.hpp"
 #include "scenario/summary_stats.hpp"
+#include "stats/mean_stderr.hpp"
 
 namespace hardshock {
 namespace {
@@ -279,7 +280,7 @@ nlohmann::json write_shock_outputs(const Config& cfg, const ShockEnsemble& e, io
           n += 1;
         }
       if (n > 0) mean[k] = s / n;
-      if (n > 1) se[k] = std::sqrt(std::max(0.0, (s2 - n * mean[k] * mean[k]) / (n - 1)) / n);
+      if (n > 1) se[k] = stats::stderr_from_sums(n, s, s2);
     }
   };
   {

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "stats/mean_stderr.hpp"
+
 namespace hardshock {
 
 using Scalars = std::map<std::string, double>;
@@ -19,17 +21,12 @@ using Scalars = std::map<std::string, double>;
 /// realization the standard error of the mean under key + "_stderr".
 inline void add_ensemble_stats(nlohmann::json& out, const std::vector<Scalars>& runs) {
   if (runs.empty()) return;
+  std::vector<double> column(runs.size());
   for (const auto& [key, _] : runs.front()) {
-    double sum = 0;
-    for (const auto& r : runs) sum += r.at(key);
-    const double n = static_cast<double>(runs.size());
-    const double mean = sum / n;
-    out[key] = mean;
-    if (runs.size() > 1) {
-      double ss = 0;
-      for (const auto& r : runs) ss += (r.at(key) - mean) * (r.at(key) - mean);
-      out[key + "_stderr"] = std::sqrt(ss / (n - 1) / n);
-    }
+    for (std::size_t q = 0; q < runs.size(); ++q) column[q] = runs[q].at(key);
+    const stats::MeanStderr m = stats::mean_stderr(column);
+    out[key] = m.mean;
+    if (runs.size() > 1) out[key + "_stderr"] = m.se;
   }
 }
 

@@ -129,6 +129,8 @@ nlohmann::json physics_of(nlohmann::json s) {
   for (const char* k : {"wall_seconds", "wall_seconds_stderr", "wall_seconds_total",
                         "collisions_per_second", "collisions_per_second_stderr"})
     s.erase(k);
+  if (s.contains("per_realization"))  // the same per realization
+    for (const char* k : {"wall_seconds", "collisions_per_second"}) s["per_realization"].erase(k);
   if (s.contains("provenance")) s["provenance"].erase("date");  // the day it was written
   return s;
 }

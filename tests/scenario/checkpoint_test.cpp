@@ -1,7 +1,8 @@
 // Checkpoints in the scenarios (scenario/checkpoint.hpp), in process: saving never changes the
 // outputs, a stop saves the realizations in progress and a resume from them writes the same
 // files, finished realizations are taken from their files (shock, equilibrium, cooling), and a
-// damaged or foreign checkpoint file is refused.
+// damaged or foreign checkpoint file is refused. Every scenario's checkpoints come from the one
+// driver (scenario/driver.hpp), a collapsed realization included.
 #include "scenario/checkpoint.hpp"
 
 #include <gtest/gtest.h>
@@ -17,6 +18,7 @@
 #include "io/archive.hpp"
 #include "io/atomic_file.hpp"
 #include "io/config.hpp"
+#include "observe/cooling_collapse.hpp"
 #include "scenario/cooling.hpp"
 #include "scenario/equilibrium.hpp"
 #include "scenario/shock.hpp"
@@ -245,6 +247,55 @@ TEST_F(CheckpointTest, CoolingKeepsFinishedRealizations) {
     EXPECT_EQ(slurp(root_ / "plain" / "cooling.h5"), slurp(root_ / "ck" / "cooling.h5"))
         << "pass " << pass;
   }
+}
+
+TEST_F(CheckpointTest, ACollapsedRealizationIsKeptAndReportedAgainOnResume) {
+  // eta = 0.25, eps = 0.2: realization 0 collapses within a few tau1 (tests/scenario/cooling_test
+  // LowEpsGasCollapsesAndTcPreventsIt); on one thread the later ones are skipped.
+  Config c;
+  c.set("scenario=cooling");
+  c.set("system.n=1000");
+  c.set("system.packing_fraction=0.25");
+  c.set("system.aspect_ratio=1");
+  c.set("boundary.x=periodic");
+  c.set("boundary.y=periodic");
+  c.set("collision.model=restitution");
+  c.set("collision.restitution=0.2");
+  c.set("run.thermalize=1");
+  c.set("run.duration=20");
+  c.set("sampling.interval=1");
+  c.set("run.realizations=3");
+  c.validate();
+  auto ck = checkpoint(root_ / "ck", c);
+  RunOptions opt;
+  opt.checkpoint = ck.get();
+  std::string first, again;
+  for (std::string* msg : {&first, &again}) {
+    io::OutputDir out(root_ / "ck");
+    try {
+      run_cooling(c, opt, out);
+      ADD_FAILURE() << "no collapse at eps = 0.2";
+    } catch (const InelasticCollapseError& e) {
+      *msg = e.what();
+    }
+    EXPECT_TRUE(fs::exists(Checkpoint::dir_of(root_ / "ck") / "collapsed_0.bin"));
+    for (const char* f : {"done_1.bin", "done_2.bin", "collapsed_1.bin", "partial_0.bin"})
+      EXPECT_FALSE(fs::exists(Checkpoint::dir_of(root_ / "ck") / f)) << f;
+    EXPECT_FALSE(fs::exists(root_ / "ck" / "cooling.h5"));
+  }
+  EXPECT_NE(first.find("realization 0"), std::string::npos) << first;
+  EXPECT_EQ(first, again) << "the resumed run reports the kept collapse";
+  // The kept message is what the resume reports: a collapsed file of another message is taken.
+  const fs::path f = Checkpoint::dir_of(root_ / "ck") / "collapsed_0.bin";
+  ck->save_collapse(0, "kept message");
+  io::OutputDir out(root_ / "ck");
+  try {
+    run_cooling(c, opt, out);
+    ADD_FAILURE() << "the kept collapse was not reported";
+  } catch (const InelasticCollapseError& e) {
+    EXPECT_EQ(std::string(e.what()), "kept message");
+  }
+  EXPECT_TRUE(fs::exists(f));
 }
 
 }  // namespace

@@ -188,10 +188,13 @@ TEST(EquilibriumSmall, SameSeedSameSummaryDifferentSeedDifferent) {
   two.jobs = 2;
   nlohmann::json a = run_equilibrium(cfg, one), b = run_equilibrium(cfg, two),
                  c = run_equilibrium(cfg, one);
-  for (auto* j : {&a, &b, &c})
+  for (auto* j : {&a, &b, &c}) {
     for (const char* k : {"wall_seconds", "wall_seconds_stderr", "wall_seconds_total",
                           "collisions_per_second", "collisions_per_second_stderr"})
       j->erase(k);
+    for (const char* k : {"wall_seconds", "collisions_per_second"})
+      (*j)["per_realization"].erase(k);
+  }
   EXPECT_EQ(a, c);
   EXPECT_EQ(a, b) << "jobs 1 vs 2";
   p.seed = 2;
@@ -216,6 +219,7 @@ TEST(EquilibriumSmall, ObserversDoNotChangeThePhysics) {
   auto physics = [](nlohmann::json s) {
     for (const char* k : {"wall_seconds", "wall_seconds_total", "collisions_per_second"})
       s.erase(k);
+    for (const char* k : {"wall_seconds", "collisions_per_second"}) s["per_realization"].erase(k);
     return s;
   };
   RunOptions plain, checked, progress;

@@ -265,8 +265,11 @@ TEST(EquilibriumDeterminism, SameSeedGivesIdenticalSummaryForAnyJobs) {
   nlohmann::json a2 = run_equilibrium(cfg, one);
   const std::set<std::string> timing = {"wall_seconds", "wall_seconds_stderr", "wall_seconds_total",
                                         "collisions_per_second", "collisions_per_second_stderr"};
-  for (auto* j : {&a, &b, &a2})
+  for (auto* j : {&a, &b, &a2}) {
     for (const auto& k : timing) j->erase(k);
+    for (const char* k : {"wall_seconds", "collisions_per_second"})
+      (*j)["per_realization"].erase(k);
+  }
   EXPECT_EQ(a, a2) << "same seed, same jobs: summaries differ";
   EXPECT_EQ(a, b) << "same seed, jobs 1 vs 2: summaries differ";
   p.seed = 6;

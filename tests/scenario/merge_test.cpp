@@ -1,9 +1,11 @@
-// Job-array ensembles: partial runs (--realizations-range) merged = one run, byte for byte.
+// Job-array ensembles: partial runs (--realizations-range) merged = one run, byte for byte, for
+// every scenario (scenario/driver.hpp merge_parts; MPI ranks merge the same way).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
@@ -63,6 +65,67 @@ TEST(Merge, PartialEnsemblesMergeIntoTheOneRunFiles) {
                                 .c_str())),
             2);
   EXPECT_FALSE(fs::exists(pl / "bad2" / "fields.h5"));
+  fs::remove_all(dir);
+}
+
+// A summary without what differs between a merge and one run by design: the wall clock, the
+// provenance (its date), the realization range of a run and the parts of a merge.
+nlohmann::json physics_of(const fs::path& summary) {
+  nlohmann::json s = nlohmann::json::parse(slurp(summary));
+  for (const char* k :
+       {"wall_seconds", "wall_seconds_stderr", "wall_seconds_total", "collisions_per_second",
+        "collisions_per_second_stderr", "provenance", "realizations_range", "merged_from"})
+    s.erase(k);
+  for (const char* k : {"wall_seconds", "collisions_per_second"}) s["per_realization"].erase(k);
+  return s;
+}
+
+TEST(Merge, EquilibriumAndCoolingPartsMergeIntoTheOneRunFiles) {
+  const fs::path dir = fs::temp_directory_path() / "hardshock_merge_eq_cool_test";
+  fs::remove_all(dir);
+  const std::string hs = HARDSHOCK_BIN;
+  struct Case {
+    const char* name;
+    std::string args;
+    std::vector<const char*> files;
+  };
+  const Case cases[] = {
+      {"equilibrium",
+       " --set scenario=equilibrium --set system.n=400 --set system.packing_fraction=0.2"
+       " --set run.thermalize=1 --set run.duration=2 --set run.realizations=3",
+       {"observables.h5"}},
+      {"cooling",
+       " --set scenario=cooling --set system.n=400 --set system.packing_fraction=0.1"
+       " --set collision.restitution=0.9 --set run.thermalize=1 --set run.duration=4"
+       " --set sampling.interval=0.5 --set run.realizations=3",
+       {"cooling.h5", "observables.h5"}},
+  };
+  for (const Case& c : cases) {
+    const fs::path d = dir / c.name;
+    ASSERT_EQ(sh(hs + " run" + c.args + " --jobs 2 --out " + (d / "all").string()), 0) << c.name;
+    ASSERT_EQ(sh(hs + " run" + c.args + " --realizations-range 0:1 --out " + (d / "p0").string()),
+              0);
+    ASSERT_EQ(sh(hs + " run" + c.args + " --realizations-range 1:3 --out " + (d / "p1").string()),
+              0);
+    ASSERT_EQ(sh(hs + " merge " + (d / "p1").string() + " " + (d / "p0").string() + " --out " +
+                 (d / "merged").string()),
+              0)
+        << c.name;
+    for (const char* f : c.files) {
+      const std::string one = slurp(d / "all" / f), merged = slurp(d / "merged" / f);
+      EXPECT_FALSE(one.empty()) << c.name << " " << f;
+      EXPECT_TRUE(one == merged) << c.name << " " << f
+                                 << ": differs between one run and the merge of its parts";
+    }
+    EXPECT_EQ(physics_of(d / "all" / "summary.json"), physics_of(d / "merged" / "summary.json"))
+        << c.name;
+    // A part twice is refused: its realizations would count twice.
+    EXPECT_NE(sh(hs + " merge " + (d / "p0").string() + " " + (d / "p0").string() + " --out " +
+                 (d / "twice").string()),
+              0)
+        << c.name;
+    EXPECT_FALSE(fs::exists(d / "twice" / "summary.json"));
+  }
   fs::remove_all(dir);
 }
 

@@ -50,12 +50,14 @@ nlohmann::json without_observables(nlohmann::json s) {
   for (const char* k : {"wall_seconds", "wall_seconds_stderr", "wall_seconds_total",
                         "collisions_per_second", "collisions_per_second_stderr"})
     s.erase(k);
-  for (auto it = s.begin(); it != s.end();)
-    if (it.key().rfind("pair_correlation", 0) == 0 ||
-        it.key().rfind("velocity_distribution", 0) == 0)
-      it = s.erase(it);
-    else
-      ++it;
+  for (const char* k : {"wall_seconds", "collisions_per_second"}) s["per_realization"].erase(k);
+  for (auto* o : {&s, &s["per_realization"]})  // the summary, and its per-realization table
+    for (auto it = o->begin(); it != o->end();)
+      if (it.key().rfind("pair_correlation", 0) == 0 ||
+          it.key().rfind("velocity_distribution", 0) == 0)
+        it = o->erase(it);
+      else
+        ++it;
   return s;
 }
 
