@@ -12,7 +12,9 @@
 // run.duration): T/T1, the local time t' = int_0^t sqrt(T/T1) dt (trapezoid over the samples;
 // local mean free times at constant density), Haff's law at the same t.
 //
-// Writes DIR/cooling.h5 (ensemble mean and stderr per sample) and returns the summary:
+// Writes DIR/cooling.h5 (ensemble mean and stderr per sample; the per-realization series a merge
+// reads back in temperature_per_realization and ensemble_state/) and returns the summary (with
+// the per-realization scalars in per_realization):
 // temperature_ratio, haff_temperature_ratio, clustering_time (tau1) and clustering_time_local
 // (local mean free times; both null when T stays within 5% of the reference), collisions,
 // energy_dissipated, wall_seconds, collisions_per_second, ... (see run_cooling).
