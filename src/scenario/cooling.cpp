@@ -5,12 +5,10 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <iterator>
 #include <limits>
 #include <map>
 #include <memory>
-#include <sstream>
 
 #include "engine/rng.hpp"
 #include "io/hdf5.hpp"
@@ -140,14 +138,6 @@ void mean_stderr(const std::vector<std::vector<double>>& per, std::size_t sample
     mean[k] = m.mean;
     se[k] = m.se;
   }
-}
-
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  if (!in) throw std::runtime_error(p.string() + " cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // The per-realization series of cooling.h5 a merge reads back ([realization][sample]; the
@@ -340,8 +330,8 @@ void Cooling::run(Realization& r, const RealizationContext& ctx) const {
 void Cooling::absorb(Ensemble& e, const std::filesystem::path& part) const {
   std::vector<std::int64_t> index;
   std::vector<Scalars> scalars;
-  read_per_realization(nlohmann::json::parse(read_text(part / "summary.json")),
-                       (part / "summary.json").string(), index, scalars);
+  read_per_realization(read_summary(part / "summary.json"), (part / "summary.json").string(), index,
+                       scalars);
   const std::filesystem::path file = part / "cooling.h5";
   auto f = io::h5::File::open_read(file);
   if (!f.exists("ensemble_state/index"))

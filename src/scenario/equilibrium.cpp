@@ -5,9 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -134,19 +132,11 @@ void Equilibrium::run(Realization& r, const RealizationContext& ctx) const {
   r.observables = observables.save();
 }
 
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  if (!in) throw std::runtime_error(p.string() + " cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 void Equilibrium::absorb(Ensemble& e, const std::filesystem::path& part) const {
   std::vector<std::int64_t> index;
   std::vector<Scalars> scalars;
-  read_per_realization(nlohmann::json::parse(read_text(part / "summary.json")),
-                       (part / "summary.json").string(), index, scalars);
+  read_per_realization(read_summary(part / "summary.json"), (part / "summary.json").string(), index,
+                       scalars);
   merge_in_order(e.scalars, std::move(scalars), merge_index(e.index, index));
   if (!e.observables.empty()) e.observables.merge_file(part / "observables.h5");
 }

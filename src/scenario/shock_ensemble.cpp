@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 #include "analysis/far_wall.hpp"
 #include "io/h5md.hpp"
@@ -470,14 +468,6 @@ nlohmann::json write_shock_outputs(const Config& cfg, const ShockEnsemble& e, io
 namespace hardshock {
 namespace {
 namespace fs = std::filesystem;
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) throw std::runtime_error(p.string() + " cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 }  // namespace
 
 ShockEnsemble load_shock_ensemble(const std::string& run_dir, const Config& cfg) {
@@ -505,7 +495,7 @@ ShockEnsemble load_shock_ensemble(const std::string& run_dir, const Config& cfg)
       for (std::size_t r = 0; r < R; ++r) e.scalars[r][key] = col[r];
     }
   // Wall-clock scalars live in summary.json.
-  const nlohmann::json summary = nlohmann::json::parse(read_file(dir / "summary.json"));
+  const nlohmann::json summary = read_summary(dir / "summary.json");
   if (summary.contains("per_realization"))
     for (const char* key : {"wall_seconds", "collisions_per_second"}) {
       const auto& col = summary["per_realization"][key];

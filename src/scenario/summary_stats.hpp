@@ -4,6 +4,8 @@
 // job-array parts reads back.
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -72,6 +74,18 @@ inline nlohmann::json per_realization_json(const std::vector<std::int64_t>& inde
       per[key] = std::move(col);
     }
   return per;
+}
+
+/// A part's summary.json (the per-realization table a merge reads); std::runtime_error naming the
+/// file if it cannot be read or parsed.
+inline nlohmann::json read_summary(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file.string() + " cannot be read");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(file.string() + " is not JSON: " + e.what());
+  }
 }
 
 /// The inverse of per_realization_json (null reads as NaN); throws std::runtime_error naming
