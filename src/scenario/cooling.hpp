@@ -12,7 +12,9 @@
 // run.duration): T/T1, the local time t' = int_0^t sqrt(T/T1) dt (trapezoid over the samples;
 // local mean free times at constant density), Haff's law at the same t.
 //
-// Writes DIR/cooling.h5 (ensemble mean and stderr per sample) and returns the summary:
+// Writes DIR/cooling.h5 (ensemble mean and stderr per sample; the per-realization series a merge
+// reads back in temperature_per_realization and ensemble_state/) and returns the summary (with
+// the per-realization scalars in per_realization):
 // temperature_ratio, haff_temperature_ratio, clustering_time (tau1) and clustering_time_local
 // (local mean free times; both null when T stays within 5% of the reference), collisions,
 // energy_dissipated, wall_seconds, collisions_per_second, ... (see run_cooling).
@@ -28,6 +30,7 @@
 // Inelastic collapse (constant eps) is detected by a CollapseGuard (observe/cooling_collapse.hpp)
 // and ends the run with an InelasticCollapseError (a std::runtime_error): the message of the
 // lowest-numbered collapsing realization, the same for any --jobs.
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -39,6 +42,9 @@
 namespace hardshock {
 
 nlohmann::json run_cooling(const Config& cfg, const RunOptions& opt, io::OutputDir& dir);
+/// `hardshock merge` of cooling parts (run directories of disjoint realizations of `cfg`).
+nlohmann::json merge_cooling(const Config& cfg, const std::vector<std::filesystem::path>& parts,
+                             io::OutputDir& dir);
 
 namespace cooling {
 
