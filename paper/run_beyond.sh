@@ -9,13 +9,19 @@
 #           front, D = 1.5 u_p, stays clear of the far wall) and a quasi-1D channel Ly = 2.0
 #           lambda1 (N = 3,480; no transverse mode of the paper's wavelengths fits)
 #   pressure: the Hugoniot sweep (paper/hugoniot.toml) with the virial_pressure observable
-# The shock runs carry the vorticity observable (observe/vorticity.hpp) for the mechanism.
+#   upstream noise: u_p/u* = 2, eps 0.80 and 0.95 in the paper's channel with upstream_noise
+#   convergence: u_p/u* = 2, eps = 0.95 in the paper's channel with a box twice as long (Lx =
+#           346.8 lambda1, N = 60,000: the far wall out of the picture), strips 0.25 and 1
+#           lambda1 wide (0.5 in the paper's runs), samples every 0.025 and 0.1 tau1 (0.05); the
+#           paper's seeds, so the sampling variants see the same dynamics as the reference
+# The width and control runs carry the vorticity observable (observe/vorticity.hpp).
 #   paper/run_beyond.sh            the whole study (what it costs: README, "Beyond the paper")
 #   REAL_34=4 REAL_69=2 paper/run_beyond.sh   fewer realizations (a quick look)
 # Checkpoints every CKPT wall seconds: a killed run resumes from its checkpoint when rerun. A
 # finished run (summary.json, no checkpoint) is kept whatever its realization count: delete its
-# directory to redo it. Then `hardshock reduce runs/beyond paper/results-beyond` and
-# python/beyond_report.py (README) make paper/BEYOND.md.
+# directory to redo it. At the end the reduced results (`hardshock reduce` into
+# paper/results-beyond, committed), paper/BEYOND.md (python/beyond_report.py, from them and
+# paper/results) and the figures paper/figures/beyond_*.png (python/fig_beyond.py).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 HS=${HS:-build/bin/hardshock}
@@ -26,11 +32,13 @@ REAL_17=${REAL_17:-20}  # the controls at Ly = 17.25 (and 2.0)
 REAL_34=${REAL_34:-12}
 REAL_69=${REAL_69:-6}  # the widest: fewer, their error bars say so
 REAL_P=${REAL_P:-4}    # the pressure sweep, per point
+REAL_U=${REAL_U:-40}   # the upstream-noise runs (correlations across realizations)
+REAL_C=${REAL_C:-10}   # the convergence runs
 ASPECT=10.052325581395349  # the paper's Lx/Ly at N = 30,000 (system.aspect_ratio's default)
 log() { printf '[beyond] %s\n' "$*" >&2; }
 mkdir -p "$ROOT"
 
-run() {  # dir toml realizations [--set ...]
+run() {  # dir toml realizations [--set ...]; OBS = the observables (default vorticity)
   local d=$1 toml=$2 n=$3
   shift 3
   if [ -f "$ROOT/$d/summary.json" ] && [ ! -d "$ROOT/$d/checkpoint" ]; then
@@ -42,7 +50,7 @@ run() {  # dir toml realizations [--set ...]
     log "run $d"
     "$HS" run "paper/$toml" --out "$ROOT/$d" --skip-if-done --overwrite --jobs "$JOBS" \
       --progress=lines --set run.realizations="$n" --set run.checkpoint_interval="$CKPT" \
-      --set observe.list=vorticity "$@" >/dev/null
+      --set observe.list="${OBS:-vorticity}" "$@" >/dev/null
   fi
   if [ ! -f "$ROOT/$d/analysis.json" ] || [ "$ROOT/$d/fields.h5" -nt "$ROOT/$d/analysis.json" ] ||
     [ "$HS" -nt "$ROOT/$d/analysis.json" ]; then
@@ -59,6 +67,9 @@ for e in 0.80 0.95; do
 done
 run control/elastic_r2.0_xp100 grid_r2.0_eps0.95.toml "$REAL_17" --set collision.restitution=1.0 \
   --set run.piston_displacement=100.0 --set observe.vorticity.depth=0
+run control/elastic_r2.0_xp100_ly34.5 grid_r2.0_eps0.95.toml "$REAL_34" \
+  --set collision.restitution=1.0 --set run.piston_displacement=100.0 \
+  --set observe.vorticity.depth=0 --set system.n=60000 --set system.aspect_ratio="$(aspect 60000)"
 run control/quasi1d_r2.0_eps0.95 grid_r2.0_eps0.95.toml "$REAL_17" --set system.n=3480 \
   --set system.aspect_ratio="$(aspect 3480)"
 run control/quasi1d_r2.0_eps0.80 grid_r2.0_eps0.80.toml "$REAL_17" --set system.n=3480 \
@@ -81,4 +92,25 @@ for p in "2.0 0.80" "1.0 0.80" "2.0 0.95" "1.0 0.95" "3.0 0.80" "3.0 0.95" "1.5 
   run "ly69/grid_r$1_eps$2" "grid_r$1_eps$2.toml" "$REAL_69" --set system.n=120000 \
     --set system.aspect_ratio="$(aspect 120000)"
 done
-log "done: $ROOT"
+for e in 0.80 0.95; do
+  OBS=upstream_noise run "upstream/grid_r2.0_eps$e" "grid_r2.0_eps$e.toml" "$REAL_U"
+done
+conv() { local name=$1; shift; OBS=default run "convergence/$name" grid_r2.0_eps0.95.toml "$REAL_C" "$@"; }
+conv reference
+conv strip0.25 --set sampling.strip_width=0.25
+conv strip1.0 --set sampling.strip_width=1.0
+conv interval0.025 --set sampling.interval=0.025
+conv interval0.1 --set sampling.interval=0.1
+conv lx2 --set system.n=60000 --set system.aspect_ratio="$(/usr/bin/python3 -c "print(repr($ASPECT * 2))")"
+RESULTS=${RESULTS:-paper/results-beyond}
+log "reduce"
+rm -rf "$RESULTS.new"
+"$HS" reduce "$ROOT" "$RESULTS.new" >/dev/null
+rm -rf "$RESULTS"
+mv "$RESULTS.new" "$RESULTS"
+log "report"
+/usr/bin/python3 python/beyond_report.py --paper paper/results --beyond "$RESULTS" --binary "$HS" \
+  --out paper/BEYOND.md
+MPLBACKEND=Agg /usr/bin/python3 python/fig_beyond.py --paper paper/results --beyond "$RESULTS" \
+  --out paper/figures || log "figures skipped"
+log "done: $ROOT, $RESULTS, paper/BEYOND.md"

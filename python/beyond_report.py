@@ -127,6 +127,10 @@ def half_time(run: Run) -> float:
     return float(t[ok[0]]) if ok.size else NaN
 
 
+def yes_no(v) -> str:
+    return "—" if v is None else "yes" if v else "no"
+
+
 def fmt(v: float, e: float = NaN, digits: int = 3) -> str:
     if not math.isfinite(v):
         return "—"
@@ -196,7 +200,8 @@ def verdict(run: Run, beyond: Path, ly: float) -> dict:
     comb = math.hypot(se, cse) if math.isfinite(cse) else NaN
     z = (above - c_above) / comb if comb and comb > 0 else NaN
     return {"ev": (v, se), "floor": fl, "above": above, "control": (c_above, cse), "control_ly": cw,
-            "z": z, "unstable": math.isfinite(z) and z > 4.0, "raw": bool(run.analysis.get("unstable"))}
+            "z": z, "unstable": (z > 4.0) if math.isfinite(z) else None,
+            "raw": bool(run.analysis.get("unstable"))}
 
 
 def section_width(paper: Path, beyond: Path) -> list[str]:
@@ -247,7 +252,7 @@ def section_width(paper: Path, beyond: Path) -> list[str]:
                     f" {fmt(w['sd'])} | {fmt(w['mean'] / ly)} | {fmt(w['ensemble'])} |"
                     f" {fmt(*vd['ev'])} | {fmt(vd['floor'])} | {fmt(vd['above'])} |"
                     f" {fmt(vd['z'], digits=2)} | {fmt(th)} | {'yes' if vd['raw'] else 'no'} |"
-                    f" {'yes' if vd['unstable'] else 'no'} |"
+                    f" {yes_no(vd['unstable'])} |"
                 )
                 if vd["unstable"]:
                     xs.append(ly)
@@ -296,11 +301,12 @@ def section_width(paper: Path, beyond: Path) -> list[str]:
             measured, missing = [], []
             for r in RATIOS:
                 run = [x for x in width_runs(paper, beyond, r, e) if x[0] == ly][0][2]
-                if not run.ok:
+                vd = verdict(run, beyond, ly) if run.ok else {"unstable": None}
+                if vd["unstable"] is None:
                     missing.append(f"{r:g}")
                     continue
                 measured.append(r)
-                if verdict(run, beyond, ly)["unstable"]:
+                if vd["unstable"]:
                     first = f"{r:g}" if not missing else (
                         f"<= {r:g} ({', '.join(missing)} not measured)")
                     break
@@ -320,11 +326,13 @@ def section_width(paper: Path, beyond: Path) -> list[str]:
                 continue
             vd = verdict(run, beyond, ly)
             v, s = vd["ev"]
+            word = {True: "unstable", False: "not distinguishable from a planar zone",
+                    None: "not decided (no floor or control)"}[vd["unstable"]]
             L.append(
                 f"- eps = {e}, Ly = {ly:g} (R = {run.realizations}): raw {fmt(v, s)}"
                 f" ({v / s:.1f} SE), above the floor {fmt(vd['above'], s)}, against the control"
                 f" (Ly {vd['control_ly']:g}) {fmt(vd['z'], digits=2)} SE:"
-                f" {'unstable' if vd['unstable'] else 'not distinguishable from a planar zone'}"
+                f" {word}"
             )
     L.append("")
     return L

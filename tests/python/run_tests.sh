@@ -119,6 +119,8 @@ run_fig Hugoniot_withrayleigh --csv "$CSV" --theory-points 12
 run_fig SimsVelocityvsUp --csv "$CSV" --theory-points 12
 run_fig fraction_activated_energy --points 10
 run_fig hydro_compare --runs "$RUN" "$HYDRO" "$HYDRO" --labels MD Euler Euler --times 0.5 1.5
+# paper/BEYOND.md's figures from the committed reduced results (three files, not one per label)
+run_fig beyond --paper "$HERE/../../paper/results" --beyond "$HERE/../../paper/results-beyond"
 wait
 for rcfile in "$LOG"/*.rc; do
   label=$(basename "$rcfile" .rc)
@@ -143,7 +145,7 @@ check_outputs() {  # dir, labels...
   done
 }
 # shellcheck disable=SC2086
-check_outputs "$OUT" $LABELS
+check_outputs "$OUT" $LABELS beyond_width beyond_mechanism beyond_pressure
 
 # The theory figures through the Python module (hardshock.theory, when built) and through the
 # binary (HARDSHOCK_THEORY=binary: a `hardshock theory` process per point) are the same bytes.
@@ -168,7 +170,7 @@ fi
 # every fig_*.py is exercised
 for f in "$PYDIR"/fig_*.py; do
   l=$(basename "$f" .py); l=${l#fig_}
-  case " $(echo $LABELS) " in *" $l "*) ;; *) note "FAIL: $f is not exercised by this test"; fail=1 ;; esac
+  case " $(echo $LABELS) beyond " in *" $l "*) ;; *) note "FAIL: $f is not exercised by this test"; fail=1 ;; esac
 done
 
 # ---------------------------------------------------------------- make_figures.py
