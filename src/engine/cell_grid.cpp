@@ -263,6 +263,7 @@ void CellGrid::finish_build() {
   count_.assign(nc, 0);
   slots_.assign(static_cast<std::size_t>(nc) << log_cap_, kNone);
   slot_of_.clear();
+  spill_.clear();
 }
 
 void CellGrid::build_id_views() const {
@@ -391,37 +392,76 @@ void CellGrid::reset_membership(std::size_t n) {
   count_.assign(nc, 0);
   slots_.assign(static_cast<std::size_t>(nc) << log_cap_, kNone);
   slot_of_.assign(n, -1);
+  spill_.clear();
 }
 
 void CellGrid::grow(std::size_t needed) {
   int lc = log_cap_;
   while ((std::size_t{1} << lc) < needed) ++lc;
   if (lc > 15) throw std::length_error("CellGrid: too many disks in one cell");
-  HugeVector<std::int32_t> slots(static_cast<std::size_t>(num_cells()) << lc, kNone);
-  for (std::int32_t c = 0; c < num_cells(); ++c) {
-    const std::size_t from = static_cast<std::size_t>(c) << log_cap_,
-                      to = static_cast<std::size_t>(c) << lc;
-    for (std::uint16_t k = 0; k < count_[c]; ++k) {
-      slots[to + k] = slots_[from + k];
-      slot_of_[slots_[from + k]] = static_cast<std::int32_t>(to + k);
-    }
-  }
   if ((static_cast<std::size_t>(num_cells()) << lc) > static_cast<std::size_t>(INT32_MAX))
     throw std::length_error("CellGrid: slot table too large");
+  HugeVector<std::int32_t> slots(static_cast<std::size_t>(num_cells()) << lc, kNone);
+  std::vector<std::int32_t> list;
+  for (std::int32_t c = 0; c < num_cells(); ++c) {
+    const std::size_t to = static_cast<std::size_t>(c) << lc;
+    if (count_[c] > (1u << lc)) throw std::logic_error("CellGrid::grow: a cell does not fit");
+    list = members(c);
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      slots[to + k] = list[k];
+      slot_of_[list[k]] = static_cast<std::int32_t>(to + k);
+    }
+  }
   slots_.swap(slots);
+  spill_.clear();
   log_cap_ = lc;
 }
 
 void CellGrid::insert(std::int32_t disk, std::int32_t cell) {
-  if (count_[cell] == (1u << log_cap_)) grow(std::size_t{2} << log_cap_);
-  const auto s =
-      static_cast<std::int32_t>((static_cast<std::size_t>(cell) << log_cap_) + count_[cell]++);
-  slots_[s] = disk;
-  slot_of_[disk] = s;
+  const std::uint32_t cap = 1u << log_cap_;
+  if (count_[cell] == UINT16_MAX) throw std::length_error("CellGrid: too many disks in one cell");
+  if (count_[cell] < cap) {
+    const auto s =
+        static_cast<std::int32_t>((static_cast<std::size_t>(cell) << log_cap_) + count_[cell]++);
+    slots_[s] = disk;
+    slot_of_[disk] = s;
+    return;
+  }
+  // The block is full: spill (rare), or grow every block once crowding lasts.
+  spill_.push_back({cell, disk});
+  slot_of_[disk] = kSpilled;
+  ++count_[cell];
+  if (spill_.size() > kMaxSpill) {
+    std::uint32_t most = 0;
+    for (std::int32_t c = 0; c < num_cells(); ++c) most = std::max<std::uint32_t>(most, count_[c]);
+    grow(most);
+  }
 }
 
 void CellGrid::erase(std::int32_t disk, std::int32_t cell) {
+  // The last member of the list moves into the hole.
+  const std::uint32_t cap = 1u << log_cap_;
   const std::int32_t s = slot_of_[disk];
+  if (count_[cell] > cap) {
+    // The last member is the cell's last spilled one.
+    auto last = spill_.end();
+    for (auto it = spill_.begin(); it != spill_.end(); ++it)
+      if (it->cell == cell) last = it;
+    const std::int32_t moved = last->disk;
+    if (s == kSpilled) {
+      if (moved != disk) {
+        for (Spilled& e : spill_)
+          if (e.disk == disk) e.disk = moved;
+      }
+    } else {
+      slots_[s] = moved;
+      slot_of_[moved] = s;
+    }
+    spill_.erase(last);
+    --count_[cell];
+    slot_of_[disk] = -1;
+    return;
+  }
   const auto last =
       static_cast<std::int32_t>((static_cast<std::size_t>(cell) << log_cap_) + --count_[cell]);
   const std::int32_t moved = slots_[last];
@@ -435,19 +475,44 @@ void CellGrid::relabel(const std::vector<std::int32_t>& new_of_old) {
   HugeVector<std::int32_t> slot_of(slot_of_.size(), -1);
   for (std::size_t i = 0; i < slot_of_.size(); ++i) {
     const std::int32_t s = slot_of_[i];
+    if (s == kSpilled) slot_of[new_of_old[i]] = kSpilled;
     if (s < 0) continue;
     slots_[s] = new_of_old[i];
     slot_of[new_of_old[i]] = s;
   }
+  for (Spilled& e : spill_) e.disk = new_of_old[e.disk];
   slot_of_.swap(slot_of);
+}
+
+std::int32_t CellGrid::cell_of(std::int32_t disk) const {
+  const std::int32_t s = slot_of_[disk];
+  if (s == kSpilled) {
+    for (const Spilled& e : spill_)
+      if (e.disk == disk) return e.cell;
+  }
+  return s < 0 ? kNone : (s >> log_cap_);
 }
 
 std::int32_t CellGrid::next(std::int32_t disk) const {
   const std::int32_t s = slot_of_[disk];
+  if (s == kSpilled) {
+    const std::int32_t cell = cell_of(disk);
+    bool after = false;
+    for (const Spilled& e : spill_) {
+      if (e.cell != cell) continue;
+      if (after) return e.disk;
+      after = e.disk == disk;
+    }
+    return kNone;
+  }
   if (s < 0) return kNone;
   const std::int32_t cell = s >> log_cap_;
   const std::int32_t pos = s & ((1 << log_cap_) - 1);
-  return pos + 1 < count_[cell] ? slots_[s + 1] : kNone;
+  if (pos + 1 < std::min<std::int32_t>(count_[cell], 1 << log_cap_)) return slots_[s + 1];
+  if (count_[cell] > (1u << log_cap_))
+    for (const Spilled& e : spill_)
+      if (e.cell == cell) return e.disk;
+  return kNone;
 }
 
 double CellGrid::auto_occupancy(double eta) {
@@ -522,7 +587,7 @@ std::size_t CellGrid::bytes() const {
   return sizeof(Slab) * slabs_.size() + sizeof(Column) * columns_.size() +
          sizeof(CellInfo) * cell_.size() + sizeof(CellClass) * classes_.size() +
          sizeof(Image) * images_.size() + sizeof(std::int32_t) * (slots_.size() + slot_of_.size()) +
-         sizeof(std::uint16_t) * count_.size() +
+         sizeof(std::uint16_t) * count_.size() + sizeof(Spilled) * spill_.capacity() +
          sizeof(std::int32_t) *
              (nbr_offset_.size() + nbr_.size() + fresh_offset_.size() + fresh_.size());
 }

@@ -15,6 +15,7 @@
 // image is needed per pair. The id-based views (`neighbours`, `new_neighbours`) are built on
 // demand for tests and tools.
 // Lengths in lambda1.
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -136,19 +137,46 @@ class CellGrid {
   bool outer_face(std::int32_t c, int face) const;
 
   // ---- membership: each cell holds its disks in a fixed-capacity slot block -------------
+  // A cell's members are one logical list: its slot block (capacity_per_cell() slots), then,
+  // only while it holds more disks than that, its spilled members in a short side list. One
+  // crowded cell therefore never doubles every cell's block (it did: a single Poisson outlier
+  // at eta 0.012 made every block 32 slots, 13% more memory and a slower gather for the rest
+  // of the run, seed by seed); the blocks grow only when crowding lasts (kMaxSpill). The list
+  // order is what an unbounded block would hold: insert appends, erase moves the last member
+  // into the hole.
+  static constexpr std::size_t kMaxSpill = 64;
   void reset_membership(std::size_t n_disks);
   void insert(std::int32_t disk, std::int32_t cell);
   void erase(std::int32_t disk, std::int32_t cell);
   /// Renames every disk: disk i becomes new_of_old[i] (membership and order kept).
   void relabel(const std::vector<std::int32_t>& new_of_old);
-  /// Disks in a cell, in no particular order.
-  std::span<const std::int32_t> members(std::int32_t cell) const {
-    return {slots_.data() + (static_cast<std::size_t>(cell) << log_cap_), count_[cell]};
+  /// Calls f(disk) for the disks of a cell, in list order.
+  template <class F>
+  void for_each_member(std::int32_t cell, F&& f) const {
+    const std::size_t cnt = count_[cell], cap = capacity_per_cell();
+    const std::int32_t* blk = slots_.data() + (static_cast<std::size_t>(cell) << log_cap_);
+    for (std::size_t k = 0; k < std::min(cnt, cap); ++k) f(blk[k]);
+    if (cnt > cap)
+      for (const Spilled& s : spill_)
+        if (s.cell == cell) f(s.disk);
   }
+  std::vector<std::int32_t> members(std::int32_t cell) const {
+    std::vector<std::int32_t> m;
+    for_each_member(cell, [&](std::int32_t j) { m.push_back(j); });
+    return m;
+  }
+  /// Writes a crowded cell's spilled members (those beyond its block) to out, in list order;
+  /// returns how many.
+  std::size_t copy_spilled(std::int32_t cell, std::int32_t* out) const {
+    std::size_t n = 0;
+    for (const Spilled& s : spill_)
+      if (s.cell == cell) out[n++] = s.disk;
+    return n;
+  }
+  /// Disks held beyond their cell's block, over all cells.
+  std::size_t spilled() const { return spill_.size(); }
   /// Cell of a disk (kNone if not inserted).
-  std::int32_t cell_of(std::int32_t disk) const {
-    return slot_of_[disk] < 0 ? kNone : (slot_of_[disk] >> log_cap_);
-  }
+  std::int32_t cell_of(std::int32_t disk) const;
   std::int32_t first(std::int32_t cell) const {
     return count_[cell] ? slots_[static_cast<std::size_t>(cell) << log_cap_] : kNone;
   }
@@ -201,7 +229,12 @@ class CellGrid {
   // Membership.
   HugeVector<std::int32_t> slots_;  // cell c: slots_[c << log_cap_ ...], count_[c] used
   HugeVector<std::uint16_t> count_;
-  HugeVector<std::int32_t> slot_of_;  // disk -> global slot index, -1 when not inserted
+  HugeVector<std::int32_t> slot_of_;  // disk -> global slot index, -1 not inserted, kSpilled
+  static constexpr std::int32_t kSpilled = -2;
+  struct Spilled {
+    std::int32_t cell, disk;
+  };
+  std::vector<Spilled> spill_;  // members beyond their block, each cell's in list order
   int log_cap_ = 2;
   std::size_t max_images_ = 0;
 };

@@ -164,9 +164,9 @@ void Simulation::resort() {
   std::int32_t k = 0;
   bool identity = true;
   for (std::int32_t c = 0; c < grid_.num_cells(); ++c) {
-    const auto m = grid_.members(c);
     // Within a cell keep the previous relative order (deterministic, and mostly a no-op).
-    ids.assign(m.begin(), m.end());
+    ids.clear();
+    grid_.for_each_member(c, [&](std::int32_t j) { ids.push_back(j); });
     std::sort(ids.begin(), ids.end());
     for (const std::int32_t i : ids) {
       identity = identity && i == k;
@@ -238,7 +238,7 @@ void Simulation::wall_time(const Kin& a, double& t, int& face) const {
 void Simulation::scan(std::int32_t i, std::int32_t base_cell,
                       std::span<const CellGrid::Image> images, bool shifted) {
   const int lc = grid_.log_capacity();
-  const std::size_t need = ((images.size() + 1) << lc) + 8;
+  const std::size_t need = ((images.size() + 1) << lc) + 8 + grid_.spilled();
   if (cand_.size() < need) {
     cand_.resize(need);
     cand_img_.resize(need);
@@ -323,6 +323,11 @@ std::size_t Simulation::gather(std::int32_t base_cell, std::span<const CellGrid:
       if (kTags)
         for (std::size_t k = kCopy; k < K; ++k) cimg[n + k] = tag;
     }
+    if (cnt > K) [[unlikely]] {  // a crowded cell: its members beyond the block
+      grid_.copy_spilled(c, cand + n + K);
+      if (kTags)
+        for (std::size_t k = K; k < cnt; ++k) cimg[n + k] = tag;
+    }
     n += cnt;
   }
   return n;
@@ -332,10 +337,10 @@ std::size_t Simulation::gather_any(std::int32_t base_cell,
                                    std::span<const CellGrid::Image> images) {
   std::size_t n = 0;
   for (std::size_t m = 0; m < images.size(); ++m) {
-    for (const std::int32_t j : grid_.members(base_cell + images[m].delta)) {
+    grid_.for_each_member(base_cell + images[m].delta, [&](std::int32_t j) {
       cand_[n] = j;
       cand_img_[n++] = static_cast<std::uint16_t>(m);
-    }
+    });
   }
   return n;
 }

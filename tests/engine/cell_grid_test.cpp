@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/rng.hpp"
+
 using namespace hardshock;
 
 namespace {
@@ -460,4 +462,82 @@ TEST(CellGrid, FreshImagesCoverTheNewCellsImages) {
       }
     }
   }
+}
+
+// Crowded cells spill beyond their slot block (and the blocks grow once more than kMaxSpill
+// disks are spilled): the member lists must stay exactly those of unbounded lists where insert
+// appends and erase moves the last member into the hole (the scan order, so the engine's
+// results, depend on it).
+TEST(CellGrid, SpilledMembersKeepTheListOrderOfUnboundedBlocks) {
+  const GridGeometry g{6.0, 6.0, true, true, 0.1};
+  CellGrid grid;
+  grid.build_uniform(g, 1.0);
+  const std::int32_t nc = grid.num_cells();
+  const std::size_t n = 400;
+  grid.reset_membership(n);  // about 11 per cell on average, if all were in: blocks of 32
+  const std::size_t cap0 = grid.capacity_per_cell();
+  std::vector<std::vector<std::int32_t>> want(nc);
+  std::vector<std::int32_t> cell_of(n, CellGrid::kNone);
+  Rng rng(7);
+  std::size_t max_spill = 0;
+  for (int step = 0; step < 20000; ++step) {
+    const auto i = static_cast<std::int32_t>(rng.next() % n);
+    // Crowd cells 0 and 1 (so they spill), spread the rest.
+    const auto c =
+        static_cast<std::int32_t>(rng.next() % 4 == 0 ? rng.next() % nc : rng.next() % 2);
+    if (cell_of[i] != CellGrid::kNone) {
+      auto& l = want[cell_of[i]];
+      const auto it = std::find(l.begin(), l.end(), i);
+      *it = l.back();
+      l.pop_back();
+      grid.erase(i, cell_of[i]);
+      cell_of[i] = CellGrid::kNone;
+    } else {
+      want[c].push_back(i);
+      grid.insert(i, c);
+      cell_of[i] = c;
+    }
+    max_spill = std::max(max_spill, grid.spilled());
+    if (step % 97 == 0 || step > 19900) {
+      for (std::int32_t k = 0; k < nc; ++k) {
+        ASSERT_EQ(grid.members(k), want[k]) << "cell " << k << " at step " << step;
+        ASSERT_EQ(grid.member_count(k), want[k].size());
+        std::vector<std::int32_t> walked;
+        for (std::int32_t j = grid.first(k); j != CellGrid::kNone; j = grid.next(j))
+          walked.push_back(j);
+        ASSERT_EQ(walked, want[k]) << "first/next of cell " << k << " at step " << step;
+      }
+      for (std::size_t j = 0; j < n; ++j)
+        ASSERT_EQ(grid.cell_of(static_cast<std::int32_t>(j)), cell_of[j]) << "disk " << j;
+    }
+  }
+  EXPECT_GT(max_spill, 0u) << "the test never spilled (block " << cap0 << ")";
+  EXPECT_GT(grid.capacity_per_cell(), cap0) << "lasting crowding should grow the blocks";
+  EXPECT_LE(grid.spilled(), CellGrid::kMaxSpill);
+  // Renaming keeps the lists (renamed).
+  std::vector<std::int32_t> new_of_old(n);
+  for (std::size_t j = 0; j < n; ++j) new_of_old[j] = static_cast<std::int32_t>(n - 1 - j);
+  grid.relabel(new_of_old);
+  for (std::int32_t k = 0; k < nc; ++k) {
+    std::vector<std::int32_t> renamed;
+    for (const std::int32_t j : want[k]) renamed.push_back(new_of_old[j]);
+    EXPECT_EQ(grid.members(k), renamed) << "cell " << k << " after relabel";
+  }
+}
+
+// A single crowded cell spills instead of growing every block.
+TEST(CellGrid, OneCrowdedCellDoesNotGrowTheBlocks) {
+  const GridGeometry g{6.0, 6.0, true, true, 0.1};
+  CellGrid grid;
+  grid.build_uniform(g, 1.0);
+  grid.reset_membership(36);
+  const std::size_t cap = grid.capacity_per_cell();
+  const auto extra = static_cast<std::int32_t>(cap + 5);
+  for (std::int32_t i = 0; i < extra; ++i) grid.insert(i, 3);
+  EXPECT_EQ(grid.capacity_per_cell(), cap);
+  EXPECT_EQ(grid.spilled(), 5u);
+  EXPECT_EQ(grid.member_count(3), static_cast<std::uint32_t>(extra));
+  for (std::int32_t i = 0; i < extra; ++i) grid.erase(i, 3);
+  EXPECT_EQ(grid.spilled(), 0u);
+  EXPECT_EQ(grid.member_count(3), 0u);
 }
