@@ -37,6 +37,10 @@ struct Result {
   double rate_cpu = 0;  // collisions per second of this thread's CPU time (robust to load)
   double events_per_collision = 0;
   double crossings_per_collision = 0;
+  // Per collision: stale pair events, crossings whose cached pair was stale (a full re-scan),
+  // wall/receding/idle events (none in a periodic box, but counted), candidates tested.
+  double stale_per_collision = 0, repredicted_crossings_per_collision = 0;
+  double other_per_collision = 0, pair_tests_per_collision = 0;
   double wall = 0;   // s, measured segment
   double setup = 0;  // s, construction + thermalization
   std::uint64_t collisions = 0;
@@ -95,6 +99,13 @@ Result run_one(std::size_t n, double eta, double occupancy, std::uint64_t collis
   r.events_per_collision = cnt.collisions ? static_cast<double>(cnt.events) / cnt.collisions : 0;
   r.crossings_per_collision =
       cnt.collisions ? static_cast<double>(cnt.cell_crossings) / cnt.collisions : 0;
+  const auto& pr = sim.profile();
+  const double nc = static_cast<double>(std::max<std::uint64_t>(cnt.collisions, 1));
+  r.stale_per_collision = static_cast<double>(cnt.stale_events) / nc;
+  r.repredicted_crossings_per_collision = static_cast<double>(pr.crossing_repredictions) / nc;
+  r.other_per_collision =
+      static_cast<double>(cnt.wall_collisions + cnt.piston_collisions + pr.receding + pr.idle) / nc;
+  r.pair_tests_per_collision = static_cast<double>(pr.pair_tests) / nc;
   r.bytes_per_disk = sim.bytes_per_disk();
   r.energy_drift = std::abs(sim.kinetic_energy() - e0) / e0;
   if (do_audit) r.audit = sim.audit();
@@ -168,12 +179,13 @@ int main(int argc, char** argv) {
   if (single_n > 0) {
     const Result r = run(single_n, single_eta, single_coll, 5.0, 5, true);
     std::printf(
-        "N %zu eta %.4g: %.3f Mcoll/s (best %.3f, cpu %.3f), %.3f ev/coll, %.3f cross/coll, wall "
-        "%.2f s, "
-        "setup %.2f s, %zu B/disk, audit %zu, dE/E %.1e\n",
+        "N %zu eta %.4g: %.3f Mcoll/s (best %.3f, cpu %.3f), %.3f ev/coll (per collision: %.3f "
+        "crossings, %.3f of them re-predicting, %.3f stale, %.3f other; %.1f pair tests), "
+        "wall %.2f s, setup %.2f s, %zu B/disk, audit %zu, dE/E %.1e\n",
         single_n, single_eta, r.rate_median / 1e6, r.rate_best / 1e6, r.rate_cpu / 1e6,
-        r.events_per_collision, r.crossings_per_collision, r.wall, r.setup, r.bytes_per_disk,
-        r.audit, r.energy_drift);
+        r.events_per_collision, r.crossings_per_collision, r.repredicted_crossings_per_collision,
+        r.stale_per_collision, r.other_per_collision, r.pair_tests_per_collision, r.wall, r.setup,
+        r.bytes_per_disk, r.audit, r.energy_drift);
     return r.audit == 0 ? 0 : 1;
   }
   if (table) {
@@ -183,14 +195,21 @@ int main(int argc, char** argv) {
     const std::uint64_t coll = quick ? 2'000'000 : 20'000'000;
     std::printf("\nN = %zu, %llu collisions measured after ~5 collisions/disk of thermalization\n",
                 n, static_cast<unsigned long long>(coll));
-    std::printf("%7s %9s %9s %9s %8s %8s %9s %8s %7s %6s %9s\n", "eta", "Mcoll/s", "best", "cpu",
-                "target", "ev/coll", "cross/c", "wall s", "B/disk", "audit", "dE/E");
+    std::printf(
+        "(per collision: cross/c cell crossings, repred/c crossings that re-predicted "
+        "(stale cached pair), stale/c stale pair events, tests/c pair tests)\n");
+    std::printf("%7s %9s %9s %9s %8s %8s %9s %8s %8s %8s %8s %7s %6s %9s\n", "eta", "Mcoll/s",
+                "best", "cpu", "target", "ev/coll", "cross/c", "repred/c", "stale/c", "tests/c",
+                "wall s", "B/disk", "audit", "dE/E");
     for (int k = 0; k < 4; ++k) {
       const Result r = run(n, etas[k], coll, 5.0, 5, true);
-      std::printf("%7.3f %9.3f %9.3f %9.3f %8.1f %8.3f %9.3f %8.2f %7zu %6zu %9.1e%s\n", etas[k],
-                  r.rate_median / 1e6, r.rate_best / 1e6, r.rate_cpu / 1e6, targets[k] / 1e6,
-                  r.events_per_collision, r.crossings_per_collision, r.wall, r.bytes_per_disk,
-                  r.audit, r.energy_drift, r.rate_median >= targets[k] ? "" : "  (below target)");
+      std::printf(
+          "%7.3f %9.3f %9.3f %9.3f %8.1f %8.3f %9.3f %8.3f %8.3f %8.1f %8.2f %7zu %6zu "
+          "%9.1e%s\n",
+          etas[k], r.rate_median / 1e6, r.rate_best / 1e6, r.rate_cpu / 1e6, targets[k] / 1e6,
+          r.events_per_collision, r.crossings_per_collision, r.repredicted_crossings_per_collision,
+          r.stale_per_collision, r.pair_tests_per_collision, r.wall, r.bytes_per_disk, r.audit,
+          r.energy_drift, r.rate_median >= targets[k] ? "" : "  (below target)");
       ok = ok && r.audit == 0;
       std::fflush(stdout);
     }

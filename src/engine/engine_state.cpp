@@ -69,6 +69,7 @@ void Simulation::load_state(const EngineState& s) {
   origin_ = s.origin;
   box_ = s.box;
   counters_ = s.counters;
+  profile_ = {};
   events_total_ = s.events_total;
   ahead_ = ahead2_ = -1;
   // The canonical rebuild. The saved order is already the cell order of this grid, so the

@@ -283,6 +283,7 @@ void Simulation::scan(std::int32_t i, std::int32_t base_cell,
     cand_[n + k] = i;
     cand_img_[n + k] = 0;
   }
+  profile_.pair_tests += n;
   Ev& e = ev_[i];
   double best = e.pair_time;
   // (Off x86 the kernel is always the baseline. Images without a periodic shift are the common
@@ -684,6 +685,7 @@ void Simulation::predict(std::int32_t i) {
   e.predicted = 0;
   const std::int32_t cell = e.cell;
   const CellGrid::CellClass& k = grid_.cell_class(cell);
+  ++profile_.full_scans;
   scan(i, cell, grid_.images(k), k.shifted & 1u);
   schedule(i);
 }
@@ -823,6 +825,8 @@ void Simulation::execute_pair(const Rule& rule, std::int32_t i) {
       observer_->on_pair({origin_ + now_, xb + nx * half, yb + ny * half, -gn, im.restitution,
                           im.activated, lost, impulse, orig_[i], orig_[j]});
     }
+  } else {
+    ++profile_.receding;
   }
   ea.changed = eb.changed = stamp_;
   predict(i);
@@ -876,11 +880,13 @@ void Simulation::execute_crossing(std::int32_t i, int face) {
   e.cell = next;
   ++counters_.cell_crossings;
   if (e.partner >= 0 && ev_[e.partner].changed > e.predicted) {
+    ++profile_.crossing_repredictions;
     predict(i);  // the cached pair is stale: start over
     return;
   }
   // Only the images that were not neighbours before can hold new partners.
   const CellGrid::CellClass& k = grid_.cell_class(old_cell);
+  ++profile_.fresh_scans;
   scan(i, old_cell, grid_.fresh_images(k, face), (k.shifted >> (1 + face)) & 1u);
   schedule(i);
 }
@@ -947,6 +953,7 @@ void Simulation::loop(const Rule& rule, double t_end, std::span<SystemEvent* con
             execute_wall(i, p >> 2);
             break;
           default:
+            ++profile_.idle;
             queue_.update(i, kNever);
             break;
         }

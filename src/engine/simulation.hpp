@@ -70,6 +70,20 @@ struct EngineCounters {
   double piston_work = 0.0;        ///< kinetic energy given to the gas by the piston
 };
 
+/// What the events were spent on, for tuning (bench_engine prints it): the kinds of events the
+/// counters above do not split, and the work per event. Every event is exactly one of
+/// collisions, receding, stale_events, cell_crossings, wall_collisions, piston_collisions,
+/// idle (tested). Not part of a checkpoint: counted since construction, the last
+/// reset_counters() or load_state().
+struct EventProfile {
+  std::uint64_t receding = 0;  ///< pair events whose pair no longer approached (no impact)
+  std::uint64_t idle = 0;      ///< events with nothing pending (a disk with no future event)
+  std::uint64_t crossing_repredictions = 0;  ///< crossings whose cached pair was stale: full scan
+  std::uint64_t full_scans = 0;              ///< predictions over every neighbour image
+  std::uint64_t fresh_scans = 0;  ///< crossing scans of the newly neighbouring images only
+  std::uint64_t pair_tests = 0;   ///< candidates tested in all those scans (self padding not)
+};
+
 /// What a collision observer is told about one disk–disk impact.
 struct PairImpact {
   double time;         ///< absolute time (tau1)
@@ -131,7 +145,11 @@ class Simulation {
   const Boundaries& boundaries() const { return box_; }
   double diameter() const { return diameter_; }
   const EngineCounters& counters() const { return counters_; }
-  void reset_counters() { counters_ = {}; }
+  void reset_counters() {
+    counters_ = {};
+    profile_ = {};
+  }
+  const EventProfile& profile() const { return profile_; }
   void set_observer(CollisionObserver* obs) { observer_ = obs; }
 
   /// Rebuilds the neighbour grid: uniform cells for the mean density over the whole box, at
@@ -286,6 +304,7 @@ class Simulation {
   CellGrid grid_;
   CalendarQueue queue_;
   EngineCounters counters_;
+  EventProfile profile_;
   CollisionObserver* observer_ = nullptr;
   double now_ = 0.0;                // engine clock, relative to origin_
   double origin_ = 0.0;             // absolute time of engine clock zero

@@ -459,6 +459,47 @@ TEST(Boundaries, PistonCompressedGasEnergyBalanceAndNoOverlaps) {
   EXPECT_GT(e1, 1.5 * e0);
 }
 
+TEST(EventProfile, EveryEventIsOfExactlyOneKindAndScansAddUp) {
+  // A piston-compressed gas in a walled box, regridded on the way: every kind of event occurs.
+  // Each event is exactly one kind; each impact and receding pair re-predicts both disks, every
+  // other event one (a crossing by its fresh images unless its cached pair went stale), and
+  // every rebuild (set_piston_speed, regrid_profile) predicts all N.
+  const Config cfg = gas_config(600, 0.05, false, 4.0);
+  auto sim = make_simulation(cfg, 5);
+  sim->run_until(1.0);
+  sim->reset_counters();
+  const double lx = sim->boundaries().lx, up = 3.0;
+  sim->set_piston_speed(up);
+  std::uint64_t rebuilds = 1;
+  const double t0 = sim->time();
+  for (int k = 1; k <= 6; ++k) {
+    sim->run_until(t0 + k * 0.05 * lx / up);
+    sim->regrid_profile(4 * sim->diameter());
+    ++rebuilds;
+  }
+  const auto& c = sim->counters();
+  const auto& p = sim->profile();
+  EXPECT_GT(c.collisions, 0u);
+  EXPECT_GT(c.cell_crossings, 0u);
+  EXPECT_GT(c.stale_events, 0u);
+  EXPECT_GT(c.wall_collisions, 0u);
+  EXPECT_GT(c.piston_collisions, 0u);
+  EXPECT_GT(p.crossing_repredictions, 0u);
+  const std::uint64_t kinds = c.collisions + p.receding + c.stale_events + c.cell_crossings +
+                              c.wall_collisions + c.piston_collisions + p.idle;
+  EXPECT_EQ(kinds, c.events) << "collisions " << c.collisions << " receding " << p.receding
+                             << " stale " << c.stale_events << " crossings " << c.cell_crossings
+                             << " walls " << c.wall_collisions << " piston " << c.piston_collisions
+                             << " idle " << p.idle;
+  const std::uint64_t n = sim->disks().size();
+  EXPECT_EQ(p.full_scans, 2 * (c.collisions + p.receding) + c.stale_events + c.wall_collisions +
+                              c.piston_collisions + p.crossing_repredictions + n * rebuilds);
+  EXPECT_EQ(p.fresh_scans, c.cell_crossings - p.crossing_repredictions);
+  EXPECT_GT(p.pair_tests, p.full_scans);  // several candidates per full scan at eta 0.05
+  sim->reset_counters();
+  EXPECT_EQ(sim->profile().full_scans, 0u);
+}
+
 // ------------------------------------------------------------------ conservation, determinism
 
 TEST(Conservation, ElasticEnergyAndMomentumToRoundOffWithCleanAudit) {
