@@ -185,7 +185,7 @@ void Simulation::resort() {
     if (e.partner >= 0) e.partner = new_of_old[e.partner];
   grid_.relabel(new_of_old);
   queue_.permute(new_of_old);
-  ahead_ = ahead2_ = -1;
+  ahead_ = ahead2_ = ahead3_ = -1;
 }
 
 // ---------------------------------------------------------------- predictions ----------
@@ -650,12 +650,21 @@ std::span<const CellGrid::Image> Simulation::pending_images(const Ev& e) const {
 
 // The prefetch pipeline for an event of disk j a few pops away, one stage per event:
 //   1 (loop)          j's records and queue node
-//   2 neighbourhood   the cells j will scan (for a crossing also the cell entered and j's slot);
-//                     for a pair the partner's records
-//   3 candidates      the records of the disks in j's cells
+//   2 cell record     the record of j's cell (its class and column: what stage 3 reads to
+//                     find the neighbour cells) and, for a pair or a crossing, the partner's
+//                     bookkeeping (the stale test reads it; without it a crossing at N = 10^6
+//                     spent most of its time waiting for that line)
+//   3 neighbourhood   the cells j will scan (for a crossing also the cell entered and j's slot);
+//                     for a pair the partner's position record
+//   4 candidates      the records of the disks in j's cells
 // Each stage reads only what an earlier stage fetched, so none of them stalls. (Fetching the
-// partner's cells, candidates and queue neighbours as well, in a fourth stage, measured no
-// faster at N = 10^6.)
+// partner's cells, candidates and queue neighbours as well measured no faster at N = 10^6.)
+void Simulation::prefetch_cell_record(std::int32_t j) const {
+  const Ev& e = ev_[j];
+  prefetch(grid_.info_address(e.cell));
+  if (e.partner >= 0 && (e.pending & 3u) != kWall) prefetch(&ev_[e.partner]);
+}
+
 void Simulation::prefetch_neighbourhood(std::int32_t j) const {
   const Ev& e = ev_[j];
   const int kind = e.pending & 3u;
@@ -668,7 +677,7 @@ void Simulation::prefetch_neighbourhood(std::int32_t j) const {
     prefetch(grid_.info_address(next));
   } else if (kind == kPair) {
     prefetch(&kin_[e.partner]);
-    prefetch(&ev_[e.partner]);
+    prefetch(&ev_[e.partner]);  // (again: the next event, peek(1), comes here directly)
   }
   prefetch_cells(e.cell, pending_images(e));
 }
@@ -926,8 +935,10 @@ void Simulation::loop(const Rule& rule, double t_end, std::span<SystemEvent* con
             prefetch(&ev_[n2]);
             prefetch(queue_.node_address(n2));
           }
-          if (ahead2_ >= 0) prefetch_candidates(ahead2_);
-          if (ahead_ >= 0) prefetch_neighbourhood(ahead_);
+          if (ahead3_ >= 0) prefetch_candidates(ahead3_);
+          if (ahead2_ >= 0) prefetch_neighbourhood(ahead2_);
+          if (ahead_ >= 0) prefetch_cell_record(ahead_);
+          ahead3_ = ahead2_;
           ahead2_ = ahead_;
           ahead_ = n2;
           const std::int32_t n1 = queue_.peek(1);

@@ -276,6 +276,7 @@ class Simulation {
   void prefetch_cell(std::int32_t c) const;
   void prefetch_cells(std::int32_t cell, std::span<const CellGrid::Image> images) const;
   void prefetch_members(std::int32_t cell, std::span<const CellGrid::Image> images) const;
+  void prefetch_cell_record(std::int32_t j) const;
   void prefetch_neighbourhood(std::int32_t j) const;
   void prefetch_candidates(std::int32_t j) const;
   void predict(std::int32_t i);  // full: every neighbour image
@@ -300,7 +301,8 @@ class Simulation {
   PairKernel kernel_ = PairKernel::kBaseline;  // the pair kernel's vector width
   bool deep_prefetch_ = false;  // prefetch two events ahead (systems far beyond the cache)
   std::int32_t ahead_ = -1;     // disk whose records were prefetched at the previous event
-  std::int32_t ahead2_ = -1;    // disk whose neighbour cells were prefetched at the previous event
+  std::int32_t ahead2_ = -1;    // disk whose cell record was prefetched at the previous event
+  std::int32_t ahead3_ = -1;    // disk whose neighbour cells were prefetched at the previous event
   CellGrid grid_;
   CalendarQueue queue_;
   EngineCounters counters_;
