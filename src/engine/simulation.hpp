@@ -16,7 +16,9 @@
 // approaching hit skips the square root and division), candidates are gathered
 // from fixed-capacity cell slot blocks, the per-disk state is two 32-byte records, disks are
 // renumbered in cell order every 32 events per disk (callers always see their own order), and
-// large systems prefetch the coming events' data in three stages (records, cells, candidates).
+// large systems prefetch the coming events' data in four stages (records; the cell record and
+// the partner's bookkeeping; cells; candidates). A crowded cell spills beyond its slot block
+// into a short side list rather than growing every block.
 //
 // Units: lengths lambda1, speeds u_rms1, times tau1, unit mass.
 #include <algorithm>
