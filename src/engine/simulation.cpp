@@ -238,7 +238,9 @@ void Simulation::wall_time(const Kin& a, double& t, int& face) const {
 void Simulation::scan(std::int32_t i, std::int32_t base_cell,
                       std::span<const CellGrid::Image> images, bool shifted) {
   const int lc = grid_.log_capacity();
-  const std::size_t need = ((images.size() + 1) << lc) + 8 + grid_.spilled();
+  // (A crowded cell adds its spilled members, once per image: in a small periodic box one cell
+  // can be several of the images.)
+  const std::size_t need = ((images.size() + 1) << lc) + 8 + (images.size() + 1) * grid_.spilled();
   if (cand_.size() < need) {
     cand_.resize(need);
     cand_img_.resize(need);

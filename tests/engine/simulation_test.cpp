@@ -836,3 +836,25 @@ TEST(Conservation, LongDenseRunStaysOverlapFreeThroughRebases) {
   EXPECT_NEAR(c, expected, 5 * std::sqrt(expected) + 1e-3 * expected);
   EXPECT_NEAR(sim->kinetic_energy(), e0, 8 * kEps * c + 1e-12 * e0);
 }
+
+TEST(Crowding, CrowdedCellsThatAreSeveralImagesScanInBoundsAndStayOverlapFree) {
+  // 96 disks packed into a band of a 40 x 4 box, periodic along y, whose grid is sized for the
+  // mean density: the band's cells hold far more than a slot block (they spill), and with one
+  // row of cells each cell is several of its own images. The scan buffer must hold every
+  // spilled member once per image (it did not: a heap overflow, seen under valgrind).
+  std::vector<Disk> d;
+  for (int q = 0; q < 64; ++q) {
+    const double x = 20.0 + 4.0 * (q + 0.5) / 64;
+    for (int r = 0; r < (x < 22 ? 2 : 1); ++r)
+      d.push_back(disk(x, 0.3 + 3.4 * (r + 0.5 * (q % 2)) / 2, std::cos(0.7 * q + r),
+                       std::sin(1.3 * q - r)));
+  }
+  Boundaries box = walls(40.0, 4.0);
+  box.periodic_y = true;
+  Simulation sim(std::move(d), 1e-3, box, ElasticRule{});
+  const double e0 = sim.kinetic_energy();
+  sim.run_until(3.0);
+  EXPECT_EQ(sim.audit(), 0u);
+  EXPECT_GT(sim.counters().collisions + sim.counters().wall_collisions, 0u);
+  EXPECT_NEAR(sim.kinetic_energy(), e0, 1e-12 * e0);
+}
