@@ -164,9 +164,9 @@ void Simulation::resort() {
   std::int32_t k = 0;
   bool identity = true;
   for (std::int32_t c = 0; c < grid_.num_cells(); ++c) {
-    const auto m = grid_.members(c);
     // Within a cell keep the previous relative order (deterministic, and mostly a no-op).
-    ids.assign(m.begin(), m.end());
+    ids.clear();
+    grid_.for_each_member(c, [&](std::int32_t j) { ids.push_back(j); });
     std::sort(ids.begin(), ids.end());
     for (const std::int32_t i : ids) {
       identity = identity && i == k;
@@ -185,7 +185,7 @@ void Simulation::resort() {
     if (e.partner >= 0) e.partner = new_of_old[e.partner];
   grid_.relabel(new_of_old);
   queue_.permute(new_of_old);
-  ahead_ = ahead2_ = -1;
+  ahead_ = ahead2_ = ahead3_ = -1;
 }
 
 // ---------------------------------------------------------------- predictions ----------
@@ -238,7 +238,9 @@ void Simulation::wall_time(const Kin& a, double& t, int& face) const {
 void Simulation::scan(std::int32_t i, std::int32_t base_cell,
                       std::span<const CellGrid::Image> images, bool shifted) {
   const int lc = grid_.log_capacity();
-  const std::size_t need = ((images.size() + 1) << lc) + 8;
+  // (A crowded cell adds its spilled members, once per image: in a small periodic box one cell
+  // can be several of the images.)
+  const std::size_t need = ((images.size() + 1) << lc) + 8 + (images.size() + 1) * grid_.spilled();
   if (cand_.size() < need) {
     cand_.resize(need);
     cand_img_.resize(need);
@@ -283,6 +285,7 @@ void Simulation::scan(std::int32_t i, std::int32_t base_cell,
     cand_[n + k] = i;
     cand_img_[n + k] = 0;
   }
+  profile_.pair_tests += n;
   Ev& e = ev_[i];
   double best = e.pair_time;
   // (Off x86 the kernel is always the baseline. Images without a periodic shift are the common
@@ -323,6 +326,11 @@ std::size_t Simulation::gather(std::int32_t base_cell, std::span<const CellGrid:
       if (kTags)
         for (std::size_t k = kCopy; k < K; ++k) cimg[n + k] = tag;
     }
+    if (cnt > K) [[unlikely]] {  // a crowded cell: its members beyond the block
+      grid_.copy_spilled(c, cand + n + K);
+      if (kTags)
+        for (std::size_t k = K; k < cnt; ++k) cimg[n + k] = tag;
+    }
     n += cnt;
   }
   return n;
@@ -332,10 +340,10 @@ std::size_t Simulation::gather_any(std::int32_t base_cell,
                                    std::span<const CellGrid::Image> images) {
   std::size_t n = 0;
   for (std::size_t m = 0; m < images.size(); ++m) {
-    for (const std::int32_t j : grid_.members(base_cell + images[m].delta)) {
+    grid_.for_each_member(base_cell + images[m].delta, [&](std::int32_t j) {
       cand_[n] = j;
       cand_img_[n++] = static_cast<std::uint16_t>(m);
-    }
+    });
   }
   return n;
 }
@@ -644,12 +652,21 @@ std::span<const CellGrid::Image> Simulation::pending_images(const Ev& e) const {
 
 // The prefetch pipeline for an event of disk j a few pops away, one stage per event:
 //   1 (loop)          j's records and queue node
-//   2 neighbourhood   the cells j will scan (for a crossing also the cell entered and j's slot);
-//                     for a pair the partner's records
-//   3 candidates      the records of the disks in j's cells
+//   2 cell record     the record of j's cell (its class and column: what stage 3 reads to
+//                     find the neighbour cells) and, for a pair or a crossing, the partner's
+//                     bookkeeping (the stale test reads it; without it a crossing at N = 10^6
+//                     spent most of its time waiting for that line)
+//   3 neighbourhood   the cells j will scan (for a crossing also the cell entered and j's slot);
+//                     for a pair the partner's position record
+//   4 candidates      the records of the disks in j's cells
 // Each stage reads only what an earlier stage fetched, so none of them stalls. (Fetching the
-// partner's cells, candidates and queue neighbours as well, in a fourth stage, measured no
-// faster at N = 10^6.)
+// partner's cells, candidates and queue neighbours as well measured no faster at N = 10^6.)
+void Simulation::prefetch_cell_record(std::int32_t j) const {
+  const Ev& e = ev_[j];
+  prefetch(grid_.info_address(e.cell));
+  if (e.partner >= 0 && (e.pending & 3u) != kWall) prefetch(&ev_[e.partner]);
+}
+
 void Simulation::prefetch_neighbourhood(std::int32_t j) const {
   const Ev& e = ev_[j];
   const int kind = e.pending & 3u;
@@ -662,7 +679,7 @@ void Simulation::prefetch_neighbourhood(std::int32_t j) const {
     prefetch(grid_.info_address(next));
   } else if (kind == kPair) {
     prefetch(&kin_[e.partner]);
-    prefetch(&ev_[e.partner]);
+    prefetch(&ev_[e.partner]);  // (again: the next event, peek(1), comes here directly)
   }
   prefetch_cells(e.cell, pending_images(e));
 }
@@ -679,6 +696,7 @@ void Simulation::predict(std::int32_t i) {
   e.predicted = 0;
   const std::int32_t cell = e.cell;
   const CellGrid::CellClass& k = grid_.cell_class(cell);
+  ++profile_.full_scans;
   scan(i, cell, grid_.images(k), k.shifted & 1u);
   schedule(i);
 }
@@ -818,6 +836,8 @@ void Simulation::execute_pair(const Rule& rule, std::int32_t i) {
       observer_->on_pair({origin_ + now_, xb + nx * half, yb + ny * half, -gn, im.restitution,
                           im.activated, lost, impulse, orig_[i], orig_[j]});
     }
+  } else {
+    ++profile_.receding;
   }
   ea.changed = eb.changed = stamp_;
   predict(i);
@@ -871,11 +891,13 @@ void Simulation::execute_crossing(std::int32_t i, int face) {
   e.cell = next;
   ++counters_.cell_crossings;
   if (e.partner >= 0 && ev_[e.partner].changed > e.predicted) {
+    ++profile_.crossing_repredictions;
     predict(i);  // the cached pair is stale: start over
     return;
   }
   // Only the images that were not neighbours before can hold new partners.
   const CellGrid::CellClass& k = grid_.cell_class(old_cell);
+  ++profile_.fresh_scans;
   scan(i, old_cell, grid_.fresh_images(k, face), (k.shifted >> (1 + face)) & 1u);
   schedule(i);
 }
@@ -915,8 +937,10 @@ void Simulation::loop(const Rule& rule, double t_end, std::span<SystemEvent* con
             prefetch(&ev_[n2]);
             prefetch(queue_.node_address(n2));
           }
-          if (ahead2_ >= 0) prefetch_candidates(ahead2_);
-          if (ahead_ >= 0) prefetch_neighbourhood(ahead_);
+          if (ahead3_ >= 0) prefetch_candidates(ahead3_);
+          if (ahead2_ >= 0) prefetch_neighbourhood(ahead2_);
+          if (ahead_ >= 0) prefetch_cell_record(ahead_);
+          ahead3_ = ahead2_;
           ahead2_ = ahead_;
           ahead_ = n2;
           const std::int32_t n1 = queue_.peek(1);
@@ -942,6 +966,7 @@ void Simulation::loop(const Rule& rule, double t_end, std::span<SystemEvent* con
             execute_wall(i, p >> 2);
             break;
           default:
+            ++profile_.idle;
             queue_.update(i, kNever);
             break;
         }

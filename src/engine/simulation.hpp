@@ -16,7 +16,9 @@
 // approaching hit skips the square root and division), candidates are gathered
 // from fixed-capacity cell slot blocks, the per-disk state is two 32-byte records, disks are
 // renumbered in cell order every 32 events per disk (callers always see their own order), and
-// large systems prefetch the coming events' data in three stages (records, cells, candidates).
+// large systems prefetch the coming events' data in four stages (records; the cell record and
+// the partner's bookkeeping; cells; candidates). A crowded cell spills beyond its slot block
+// into a short side list rather than growing every block.
 //
 // Units: lengths lambda1, speeds u_rms1, times tau1, unit mass.
 #include <algorithm>
@@ -68,6 +70,20 @@ struct EngineCounters {
   double energy_dissipated = 0.0;  ///< sum (1-e^2) gn^2 / 4 (unit mass, u_rms1^2)
   double virial = 0.0;             ///< sum over collisions of d |J|, |J| = (1+e)|gn|/2
   double piston_work = 0.0;        ///< kinetic energy given to the gas by the piston
+};
+
+/// What the events were spent on, for tuning (bench_engine prints it): the kinds of events the
+/// counters above do not split, and the work per event. Every event is exactly one of
+/// collisions, receding, stale_events, cell_crossings, wall_collisions, piston_collisions,
+/// idle (tested). Not part of a checkpoint: counted since construction, the last
+/// reset_counters() or load_state().
+struct EventProfile {
+  std::uint64_t receding = 0;  ///< pair events whose pair no longer approached (no impact)
+  std::uint64_t idle = 0;      ///< events with nothing pending (a disk with no future event)
+  std::uint64_t crossing_repredictions = 0;  ///< crossings whose cached pair was stale: full scan
+  std::uint64_t full_scans = 0;              ///< predictions over every neighbour image
+  std::uint64_t fresh_scans = 0;  ///< crossing scans of the newly neighbouring images only
+  std::uint64_t pair_tests = 0;   ///< candidates tested in all those scans (self padding not)
 };
 
 /// What a collision observer is told about one disk–disk impact.
@@ -131,7 +147,11 @@ class Simulation {
   const Boundaries& boundaries() const { return box_; }
   double diameter() const { return diameter_; }
   const EngineCounters& counters() const { return counters_; }
-  void reset_counters() { counters_ = {}; }
+  void reset_counters() {
+    counters_ = {};
+    profile_ = {};
+  }
+  const EventProfile& profile() const { return profile_; }
   void set_observer(CollisionObserver* obs) { observer_ = obs; }
 
   /// Rebuilds the neighbour grid: uniform cells for the mean density over the whole box, at
@@ -258,6 +278,7 @@ class Simulation {
   void prefetch_cell(std::int32_t c) const;
   void prefetch_cells(std::int32_t cell, std::span<const CellGrid::Image> images) const;
   void prefetch_members(std::int32_t cell, std::span<const CellGrid::Image> images) const;
+  void prefetch_cell_record(std::int32_t j) const;
   void prefetch_neighbourhood(std::int32_t j) const;
   void prefetch_candidates(std::int32_t j) const;
   void predict(std::int32_t i);  // full: every neighbour image
@@ -282,10 +303,12 @@ class Simulation {
   PairKernel kernel_ = PairKernel::kBaseline;  // the pair kernel's vector width
   bool deep_prefetch_ = false;  // prefetch two events ahead (systems far beyond the cache)
   std::int32_t ahead_ = -1;     // disk whose records were prefetched at the previous event
-  std::int32_t ahead2_ = -1;    // disk whose neighbour cells were prefetched at the previous event
+  std::int32_t ahead2_ = -1;    // disk whose cell record was prefetched at the previous event
+  std::int32_t ahead3_ = -1;    // disk whose neighbour cells were prefetched at the previous event
   CellGrid grid_;
   CalendarQueue queue_;
   EngineCounters counters_;
+  EventProfile profile_;
   CollisionObserver* observer_ = nullptr;
   double now_ = 0.0;                // engine clock, relative to origin_
   double origin_ = 0.0;             // absolute time of engine clock zero
