@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "analysis/shock_analysis.hpp"
+#include "cli/usage.hpp"
 
 namespace hardshock {
 
@@ -36,10 +37,6 @@ Every dataset has a `units` attribute. Bad input: one line on stderr, exit code 
 )";
 
 namespace {
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 double parse_number(const std::string& raw, const std::string& option) {
   double x = 0.0;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "cli/usage.hpp"
 #include "hydro/compare.hpp"
 #include "hydro/piston.hpp"
 #include "io/atomic_file.hpp"
@@ -37,12 +38,6 @@ states) and DIR/fields.h5 in the MD's layout (piston_frame/, lab_frame/, shock/)
 `hardshock analyze DIR` reads it. Units: lengths lambda1, speeds u_rms1, times tau1, T/T1.
 Exit codes: 0 success, 1 the solver failed, 2 bad input (one line on stderr, nothing written).
 )";
-
-namespace {
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-}  // namespace
 
 int hydro_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   std::string config_path, out_dir = "runs/hydro";

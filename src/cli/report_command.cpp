@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "analysis/report.hpp"
+#include "cli/usage.hpp"
 #include "io/atomic_file.hpp"
 
 namespace hardshock {
@@ -30,12 +31,6 @@ Table: claim (paper section), the paper's value, ours +- 1 standard error with n
 criterion, and the verdict agree / disagree / not measured; the decision rules are in the
 report's preamble. Exit codes: 0 written, 1 I/O failure, 2 bad input.
 )HELP";
-
-namespace {
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-}  // namespace
 
 int report_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   std::string root, file;

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cli/usage.hpp"
 #include "theory/activation.hpp"
 #include "theory/eos.hpp"
 #include "theory/haff.hpp"
@@ -52,10 +53,7 @@ ranges: eta, eta1 in (0, 0.9); eps in (0, 1]; up, ustar in (0, 1e6]; N >= 1;
         aspect, temperature, R > 0; t >= 0; K in [1, 10000], up-max >= up-min.
 )";
 
-/// Bad input: the message becomes the single error line.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+// Bad input is a UsageError (cli/usage.hpp): its message becomes the single error line.
 
 struct Range {
   double lo, hi;
