@@ -8,6 +8,7 @@
 
 #include "observe/shock_front.hpp"
 #include "observe/transverse_sampler.hpp"
+#include "stats/mean_stderr.hpp"
 
 namespace hardshock {
 namespace {
@@ -161,13 +162,7 @@ double peak_wavelength(const std::vector<double>& s, double ly) {
   return k > 0 ? ly / static_cast<double>(k) : kNaN;
 }
 double mean_finite(const std::vector<double>& v) {
-  double s = 0, n = 0;
-  for (double x : v)
-    if (std::isfinite(x)) {
-      s += x;
-      n += 1;
-    }
-  return n > 0 ? s / n : kNaN;
+  return stats::mean_stderr(v, stats::NonFinite::kSkip).mean;
 }
 }  // namespace
 

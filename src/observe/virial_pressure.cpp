@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 
 #include "observe/shock_front.hpp"
 #include "observe/strip_sampler.hpp"
+#include "stats/mean_stderr.hpp"
 #include "theory/eos.hpp"
 
 namespace hardshock {
@@ -52,13 +54,11 @@ const std::vector<double>& field_of(const VirialProfile& p, int f) {
 
 // Mean of a field over strips [from, to) where it is finite, or NaN.
 double strip_mean(const std::vector<double>& v, std::size_t from, std::size_t to) {
-  double s = 0, n = 0;
-  for (std::size_t i = from; i < std::min(to, v.size()); ++i)
-    if (std::isfinite(v[i])) {
-      s += v[i];
-      n += 1;
-    }
-  return n > 0 ? s / n : kNaN;
+  const std::size_t end = std::min(to, v.size());
+  if (from >= end) return kNaN;
+  return stats::mean_stderr(std::span<const double>(v).subspan(from, end - from),
+                            stats::NonFinite::kSkip)
+      .mean;
 }
 
 }  // namespace
