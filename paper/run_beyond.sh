@@ -17,6 +17,8 @@
 # The width and control runs carry the vorticity observable (observe/vorticity.hpp).
 #   paper/run_beyond.sh            the whole study (what it costs: README, "Beyond the paper")
 #   REAL_34=4 REAL_69=2 paper/run_beyond.sh   fewer realizations (a quick look)
+#   ONLY='ly34.5/*' paper/run_beyond.sh  only the runs whose directory matches the glob: their
+#           reduced results replace the same directories of paper/results-beyond, the rest stay
 # Checkpoints every CKPT wall seconds: a killed run resumes from its checkpoint when rerun. A
 # finished run (summary.json, no checkpoint) is kept whatever its realization count: delete its
 # directory to redo it. At the end the reduced results (`hardshock reduce` into
@@ -29,18 +31,21 @@ ROOT=${ROOT:-runs/beyond}
 JOBS=${JOBS:-2}
 CKPT=${CKPT:-300}
 REAL_17=${REAL_17:-20}  # the controls at Ly = 17.25 (and 2.0)
-REAL_34=${REAL_34:-12}
+REAL_34=${REAL_34:-20}
 REAL_69=${REAL_69:-6}  # the widest: fewer, their error bars say so
 REAL_P=${REAL_P:-4}    # the pressure sweep, per point
 REAL_U=${REAL_U:-40}   # the upstream-noise runs (correlations across realizations)
 REAL_C=${REAL_C:-10}   # the convergence runs
 ASPECT=10.052325581395349  # the paper's Lx/Ly at N = 30,000 (system.aspect_ratio's default)
+ONLY=${ONLY:-*}          # a glob over the run directories below ROOT: the runs to make
 log() { printf '[beyond] %s\n' "$*" >&2; }
 mkdir -p "$ROOT"
 
 run() {  # dir toml realizations [--set ...]; OBS = the observables (default vorticity)
   local d=$1 toml=$2 n=$3
   shift 3
+  # shellcheck disable=SC2053  # ONLY is a glob
+  [[ $d == $ONLY ]] || return 0
   if [ -f "$ROOT/$d/summary.json" ] && [ ! -d "$ROOT/$d/checkpoint" ]; then
     log "kept $d"
   elif [ -f "$ROOT/$d/checkpoint/config.toml" ]; then
@@ -74,7 +79,7 @@ run control/quasi1d_r2.0_eps0.95 grid_r2.0_eps0.95.toml "$REAL_17" --set system.
   --set system.aspect_ratio="$(aspect 3480)"
 run control/quasi1d_r2.0_eps0.80 grid_r2.0_eps0.80.toml "$REAL_17" --set system.n=3480 \
   --set system.aspect_ratio="$(aspect 3480)"
-if [ ! -f "$ROOT/pressure/hugoniot/sweep.csv" ]; then
+if [[ pressure/hugoniot == $ONLY ]] && [ ! -f "$ROOT/pressure/hugoniot/sweep.csv" ]; then
   log "sweep pressure/hugoniot"
   "$HS" sweep paper/hugoniot.toml --overwrite --vary piston.speed=1,2,3,5,10,15,20,25,30 \
     --set run.realizations="$REAL_P" --set observe.list=virial_pressure \
@@ -106,8 +111,21 @@ RESULTS=${RESULTS:-paper/results-beyond}
 log "reduce"
 rm -rf "$RESULTS.new"
 "$HS" reduce "$ROOT" "$RESULTS.new" >/dev/null
-rm -rf "$RESULTS"
-mv "$RESULTS.new" "$RESULTS"
+if [ "$ONLY" = '*' ]; then
+  rm -rf "$RESULTS"
+  mv "$RESULTS.new" "$RESULTS"
+else  # replace only the runs made now
+  (cd "$RESULTS.new" && find . -name summary.json -printf '%h\n') | while read -r d; do
+    d=${d#./}
+    # shellcheck disable=SC2053
+    [[ $d == $ONLY ]] || continue
+    log "replace $RESULTS/$d"
+    rm -rf "${RESULTS:?}/$d"
+    mkdir -p "$(dirname "$RESULTS/$d")"
+    mv "$RESULTS.new/$d" "$RESULTS/$d"
+  done
+  rm -rf "$RESULTS.new"
+fi
 log "report"
 /usr/bin/python3 python/beyond_report.py --paper paper/results --beyond "$RESULTS" --binary "$HS" \
   --out paper/BEYOND.md
