@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include "scenario/summary_stats.hpp"
+
 namespace hardshock::testing {
 
 inline std::string slurp(const std::filesystem::path& p) {
@@ -23,11 +25,7 @@ inline std::string slurp(const std::filesystem::path& p) {
 /// A summary without its wall-clock keys (top level and per realization): what a resumed run
 /// must reproduce exactly.
 inline nlohmann::json physics_of(nlohmann::json s) {
-  for (const char* k : {"wall_seconds", "wall_seconds_stderr", "wall_seconds_total",
-                        "collisions_per_second", "collisions_per_second_stderr"}) {
-    s.erase(k);
-    if (s.contains("per_realization")) s["per_realization"].erase(k);
-  }
+  s = without_wall_clock(std::move(s));
   if (s.contains("provenance")) s["provenance"].erase("date");  // the day it was written
   return s;
 }

@@ -12,7 +12,7 @@ MPI="mpirun --allow-run-as-root --oversubscribe -np 2"
 $MPI "$HS" run $A --out "$T/two" >/dev/null
 cmp "$T/one/fields.h5" "$T/two/fields.h5"
 cmp "$T/one/snapshots.h5" "$T/two/snapshots.h5"
-E="--set scenario=equilibrium --set system.n=500 --set system.aspect_ratio=1 --set run.duration=2 --set run.realizations=3"
+E="--set scenario=equilibrium --set system.n=500 --set system.aspect_ratio=1 --set run.duration=2 --set run.realizations=3 --set observe.list=pair_correlation,velocity_distribution"
 "$HS" run $E --out "$T/eq1" >/dev/null
 $MPI "$HS" run $E --out "$T/eq2" >/dev/null
 cmp "$T/eq1/observables.h5" "$T/eq2/observables.h5"

@@ -1,6 +1,7 @@
 #include "engine/simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <climits>
 #include <cmath>
 #include <cstdlib>
@@ -989,8 +990,12 @@ void Simulation::loop(const Rule& rule, double t_end, std::span<SystemEvent* con
       return;
     }
     now_ = t_sys - origin_;
+    const auto sys_start = std::chrono::steady_clock::now();
     sync();
     next_sys->execute(*this);
+    ++profile_.system_events;
+    profile_.system_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - sys_start).count();
   }
 }
 

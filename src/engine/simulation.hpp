@@ -84,6 +84,11 @@ struct EventProfile {
   std::uint64_t full_scans = 0;              ///< predictions over every neighbour image
   std::uint64_t fresh_scans = 0;  ///< crossing scans of the newly neighbouring images only
   std::uint64_t pair_tests = 0;   ///< candidates tested in all those scans (self padding not)
+  /// System events run (sampling, watchers, regrids, ...; not particle events) and the wall time
+  /// they took with the sync of every disk before each (seconds; a clock reading, so not
+  /// deterministic): what observing costs a run, beside the engine's own time.
+  std::uint64_t system_events = 0;
+  double system_seconds = 0;
 };
 
 /// What a collision observer is told about one disk–disk impact.

@@ -146,7 +146,8 @@ std::vector<KeySpec> build_schema() {
                "its last save, and every finished one, in DIR/checkpoint/ (0: never; continue with "
                "run --resume DIR)"));
   add(real_key("sampling.interval", "0.05", {.min = 0, .max = 1e9, .min_open = true}, "tau1",
-               "time between samples of the coarse-grained fields"));
+               "time between samples of the coarse-grained fields (equilibrium scenario: of its "
+               "temperature and velocity moments, default 1 tau1, about one collision per disk)"));
   add(real_key("sampling.strip_width", "0.5", {.min = 0, .max = 1e9, .min_open = true}, "lambda1",
                "width of the strips parallel to the piston"));
   add(real_key("sampling.grid_cell", "0.5", {.min = 0, .max = 1e9, .min_open = true}, "lambda1",
@@ -188,8 +189,8 @@ std::vector<KeySpec> build_schema() {
                "is fit through the first 5)"));
   add(real_key("observe.pair_correlation.interval", "2.0", {.min = 0, .max = 1e9}, "tau1",
                "pair_correlation: time between samples of g(r) (a sample costs about as much "
-               "CPU as 0.7 tau1 of the dynamics at eta 0.4, so the default adds about a third; 0: "
-               "sampling.interval)"));
+               "CPU as 0.4-0.8 tau1 of the dynamics at eta 0.1-0.65, so the default adds 20-40%; "
+               "0: sampling.interval)"));
   add(real_key("observe.velocity_distribution.c_max", "4.0",
                {.min = 0, .max = 100, .min_open = true}, "v_T",
                "velocity_distribution: histograms of c_x over [-c_max, c_max) and of the speed "
@@ -197,8 +198,8 @@ std::vector<KeySpec> build_schema() {
   add(real_key("observe.velocity_distribution.bin_width", "0.05",
                {.min = 0, .max = 10, .min_open = true}, "v_T",
                "velocity_distribution: bin width (rounded so that whole bins fill [0, c_max))"));
-  add(real_key("observe.velocity_distribution.interval", "1.0", {.min = 0, .max = 1e9}, "tau1",
-               "velocity_distribution: time between samples, about one collision time by "
+  add(real_key("observe.velocity_distribution.interval", "2.0", {.min = 0, .max = 1e9}, "tau1",
+               "velocity_distribution: time between samples, about two collision times by "
                "default (0: sampling.interval)"));
   add(real_key("observe.vorticity.cell", "0.0", {.min = 0, .max = 1e9}, "lambda1",
                "vorticity observable: cell side of its piston-frame grid (0: sampling.grid_cell; "
@@ -486,6 +487,11 @@ const std::vector<ScenarioDefault>& scenario_defaults() {
       {.scenario = "equilibrium", .key = "boundary.x", .value = "\"periodic\""},
       {.scenario = "equilibrium", .key = "boundary.y", .value = "\"periodic\""},
       {.scenario = "equilibrium", .key = "system.aspect_ratio", .value = "1.0"},
+      // One sample per Enskog mean free time (tau1 at the run's packing fraction, PHYSICS.md):
+      // about one collision per disk. Velocities only change in collisions, so samples closer
+      // than that repeat each other, while each costs a sync of every disk: at 0.05 tau1 that
+      // made a dense run 1.5x slower (issue 18).
+      {.scenario = "equilibrium", .key = "sampling.interval", .value = "1.0"},
       {.scenario = "cooling", .key = "boundary.x", .value = "\"periodic\""},
       {.scenario = "cooling", .key = "boundary.y", .value = "\"periodic\""},
       {.scenario = "cooling", .key = "system.aspect_ratio", .value = "1.0"},

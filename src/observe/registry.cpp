@@ -15,7 +15,9 @@ const std::vector<ObservableInfo>& observable_registry() {
   static const std::vector<ObservableInfo> table = {
       {.name = "pair_correlation",
        .help = "radial distribution function g(r) from contact, and its contact value",
-       .scenarios = {"equilibrium", "cooling"},
+       // Not an equilibrium default: a sample costs 0.4-0.8 tau1 of the dynamics (eta 0.1-0.65),
+       // which at its 2 tau1 interval made a run 20-40% slower (issue 18: sampling < 5%).
+       .scenarios = {"cooling"},
        .allowed = {"equilibrium", "cooling"},
        .make = PairCorrelation::make},
       {.name = "velocity_distribution",

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -114,7 +115,14 @@ void Equilibrium::run(Realization& r, const RealizationContext& ctx) const {
   s["energy_dissipated"] = c.energy_dissipated;
   s["events"] = static_cast<double>(c.events);
   s["wall_seconds"] = wall;
-  s["collisions_per_second"] = static_cast<double>(c.collisions) / std::max(measure_wall, 1e-9);
+  // Wall-clock rates (summary_stats.hpp, kWallClockScalars): the whole realization, and the
+  // measurement's engine time alone (its wall time less the system events': syncs, samplers).
+  const double system_wall = std::min(sim->profile().system_seconds, measure_wall);
+  s["collisions_per_second"] =
+      static_cast<double>(th.collisions + c.collisions) / std::max(wall, 1e-9);
+  s["engine_collisions_per_second"] =
+      static_cast<double>(c.collisions) / std::max(measure_wall - system_wall, 1e-9);
+  s["sampling_fraction"] = measure_wall > 0 ? system_wall / measure_wall : 0.0;
   s["temperature"] = T;
   s["compressibility"] = p / (g_.number_density * T);
   s["collision_frequency_ratio"] = coll_rate / omega_b;

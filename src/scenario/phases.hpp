@@ -2,6 +2,7 @@
 // The pieces a scenario's realization is written with: a realization is a short list of phases
 // (thermalize, drive, cool, measure, ...), each a run_until with its system events, and every
 // phase runs with the same watchers beside it (scenario/driver.hpp runs the realizations).
+#include <cstdint>
 #include <string>
 
 #include "engine/simulation.hpp"
@@ -34,6 +35,7 @@ struct PhaseWatch {
 struct Thermalized {
   double kinetic_energy = 0;
   VelocityMoments moments;
+  std::uint64_t collisions = 0;  ///< disk-disk collisions of the phase (the counters restart)
 };
 
 /// Thermalization: runs `sim` to engine time t_end with only the watchers, then restarts its
@@ -41,9 +43,11 @@ struct Thermalized {
 inline Thermalized thermalize(Simulation& sim, double t_end, PhaseWatch& watch) {
   SystemEvent* sys[] = {&watch.audit, &watch.progress, &watch.stop};
   sim.run_until(t_end, sys);
+  const std::uint64_t collisions = sim.counters().collisions;
   sim.reset_counters();
   return Thermalized{.kinetic_energy = sim.kinetic_energy(),
-                     .moments = velocity_moments(sim.disks())};
+                     .moments = velocity_moments(sim.disks()),
+                     .collisions = collisions};
 }
 
 /// The thermalized-state keys every scenario's summary reports (per realization).

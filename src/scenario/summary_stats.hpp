@@ -19,6 +19,34 @@ namespace hardshock {
 
 using Scalars = std::map<std::string, double>;
 
+/// The per-realization scalars read off the wall clock: the only ones two runs of the same config
+/// and seed may differ in (a rerun, a resume, another --jobs). wall_seconds: the realization's
+/// wall time; collisions_per_second: its collisions per wall second (the equilibrium scenario:
+/// the whole realization, thermalization included); engine_collisions_per_second: the
+/// measurement's collisions per wall second spent in the engine, without the system events;
+/// sampling_fraction: the share of the measurement's wall time spent in system events (the
+/// sync of every disk, the samplers, the watchers). The equilibrium scenario reports all four.
+inline constexpr const char* kWallClockScalars[] = {
+    "wall_seconds", "collisions_per_second", "engine_collisions_per_second", "sampling_fraction"};
+
+/// `key` is a wall-clock scalar or its ensemble statistic (KEY_stderr, KEY_total).
+inline bool is_wall_clock(const std::string& key) {
+  for (const std::string base : kWallClockScalars)
+    if (key == base || key == base + "_stderr" || key == base + "_total") return true;
+  return false;
+}
+
+/// A summary.json less its wall-clock keys (top level and per realization): what a rerun, a
+/// resume or another --jobs must reproduce exactly.
+inline nlohmann::json without_wall_clock(nlohmann::json s) {
+  auto strip = [](nlohmann::json& j) {
+    for (auto it = j.begin(); it != j.end();) it = is_wall_clock(it.key()) ? j.erase(it) : ++it;
+  };
+  strip(s);
+  if (s.contains("per_realization")) strip(s["per_realization"]);
+  return s;
+}
+
 /// For every key of the per-realization objects: the mean under the key, and for more than one
 /// realization the standard error of the mean under key + "_stderr".
 inline void add_ensemble_stats(nlohmann::json& out, const std::vector<Scalars>& runs) {

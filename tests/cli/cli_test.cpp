@@ -20,6 +20,7 @@
 
 #include "io/config.hpp"
 #include "io/hdf5.hpp"
+#include "scenario/summary_stats.hpp"
 
 namespace fs = std::filesystem;
 using hardshock::allowed_range;
@@ -126,11 +127,7 @@ std::vector<std::string> concat(std::vector<std::string> a, const std::vector<st
 }
 
 nlohmann::json physics_of(nlohmann::json s) {
-  for (const char* k : {"wall_seconds", "wall_seconds_stderr", "wall_seconds_total",
-                        "collisions_per_second", "collisions_per_second_stderr"})
-    s.erase(k);
-  if (s.contains("per_realization"))  // the same per realization
-    for (const char* k : {"wall_seconds", "collisions_per_second"}) s["per_realization"].erase(k);
+  s = hardshock::without_wall_clock(std::move(s));              // top level and per realization
   if (s.contains("provenance")) s["provenance"].erase("date");  // the day it was written
   return s;
 }
@@ -374,7 +371,8 @@ TEST_F(Cli, TinyRunWritesConfigAndSummaryAndRerunReproducesIt) {
   ASSERT_TRUE(fs::exists(out / "summary.json"));
   const nlohmann::json s = nlohmann::json::parse(slurp(out / "summary.json"));
   for (const char* key : {"collisions", "activated_collisions", "energy_dissipated", "wall_seconds",
-                          "collisions_per_second", "temperature", "compressibility",
+                          "collisions_per_second", "engine_collisions_per_second",
+                          "sampling_fraction", "temperature", "compressibility",
                           "collision_frequency_ratio", "velocity_kurtosis", "activated_fraction"}) {
     ASSERT_TRUE(s.contains(key)) << "summary.json lacks " << key;
     EXPECT_TRUE(s[key].is_number()) << key;

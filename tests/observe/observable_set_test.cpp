@@ -73,8 +73,9 @@ std::vector<std::string> realization(const Config& cfg, std::size_t n, double l,
 TEST(ObservableSet, ScenariosRunTheirDefaultsOrTheListedOnes) {
   Config cfg;
   const auto s = setup(100, 20.0);
+  // g(r) costs 20-40% of an equilibrium run: there it runs only when asked for.
   EXPECT_EQ(names(ObservableSet(cfg, "equilibrium", s)),
-            (std::vector<std::string>{"pair_correlation", "velocity_distribution"}));
+            (std::vector<std::string>{"velocity_distribution"}));
   EXPECT_EQ(names(ObservableSet(cfg, "cooling", s)),
             (std::vector<std::string>{"pair_correlation", "velocity_distribution"}));
   const auto shock = names(ObservableSet(cfg, "shock", s));  // the shock's own, if any
@@ -90,6 +91,7 @@ TEST(ObservableSet, ScenariosRunTheirDefaultsOrTheListedOnes) {
 
 TEST(ObservableSet, SavedStatesMergeInAnyOrderAndTheFileReadsBackExactly) {
   Config cfg;
+  cfg.set("observe.list=pair_correlation, velocity_distribution");
   const std::size_t n = 400;
   const double l = 25.0;
   synthetic::Normal normal(9);

@@ -17,7 +17,8 @@ SMALL = {"system.n": 1000, "run.piston_displacement": 12, "run.realizations": 2,
          "run.thermalize": 1, "sampling.snapshot_times": [0.2, 0.6], "sampling.grid_times": [0.6]}
 SMALL_SETS = ["system.n=1000", "run.piston_displacement=12", "run.realizations=2",
               "run.thermalize=1", "sampling.snapshot_times=[0.2,0.6]", "sampling.grid_times=[0.6]"]
-WALL_KEYS = ("wall_seconds", "collisions_per_second", "date")  # and their _stderr, _total, ...
+WALL_KEYS = ("wall_seconds", "collisions_per_second", "engine_collisions_per_second",
+             "sampling_fraction", "date")  # and their _stderr, _total, ...
 
 
 def without_wall_clock(d):

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "equilibrium_helpers.hpp"
+#include "scenario/summary_stats.hpp"
 #include "theory/eos.hpp"
 
 using namespace hardshock;
@@ -188,13 +189,7 @@ TEST(EquilibriumSmall, SameSeedSameSummaryDifferentSeedDifferent) {
   two.jobs = 2;
   nlohmann::json a = run_equilibrium(cfg, one), b = run_equilibrium(cfg, two),
                  c = run_equilibrium(cfg, one);
-  for (auto* j : {&a, &b, &c}) {
-    for (const char* k : {"wall_seconds", "wall_seconds_stderr", "wall_seconds_total",
-                          "collisions_per_second", "collisions_per_second_stderr"})
-      j->erase(k);
-    for (const char* k : {"wall_seconds", "collisions_per_second"})
-      (*j)["per_realization"].erase(k);
-  }
+  for (auto* j : {&a, &b, &c}) *j = without_wall_clock(*j);
   EXPECT_EQ(a, c);
   EXPECT_EQ(a, b) << "jobs 1 vs 2";
   p.seed = 2;
@@ -216,12 +211,7 @@ TEST(EquilibriumSmall, ObserversDoNotChangeThePhysics) {
   p.realizations = 1;
   p.sampling = 0.5;
   const Config cfg = equilibrium_config(p);
-  auto physics = [](nlohmann::json s) {
-    for (const char* k : {"wall_seconds", "wall_seconds_total", "collisions_per_second"})
-      s.erase(k);
-    for (const char* k : {"wall_seconds", "collisions_per_second"}) s["per_realization"].erase(k);
-    return s;
-  };
+  auto physics = [](const nlohmann::json& s) { return without_wall_clock(s); };
   RunOptions plain, checked, progress;
   checked.check = true;
   progress.progress = ProgressMode::Lines;

@@ -14,6 +14,7 @@
 
 #include "equilibrium_helpers.hpp"
 #include "scenario/equilibrium.hpp"
+#include "scenario/summary_stats.hpp"
 #include "theory/eos.hpp"
 
 using namespace hardshock;
@@ -263,13 +264,7 @@ TEST(EquilibriumDeterminism, SameSeedGivesIdenticalSummaryForAnyJobs) {
   nlohmann::json a = run_equilibrium(cfg, one);
   nlohmann::json b = run_equilibrium(cfg, two);
   nlohmann::json a2 = run_equilibrium(cfg, one);
-  const std::set<std::string> timing = {"wall_seconds", "wall_seconds_stderr", "wall_seconds_total",
-                                        "collisions_per_second", "collisions_per_second_stderr"};
-  for (auto* j : {&a, &b, &a2}) {
-    for (const auto& k : timing) j->erase(k);
-    for (const char* k : {"wall_seconds", "collisions_per_second"})
-      (*j)["per_realization"].erase(k);
-  }
+  for (auto* j : {&a, &b, &a2}) *j = without_wall_clock(*j);
   EXPECT_EQ(a, a2) << "same seed, same jobs: summaries differ";
   EXPECT_EQ(a, b) << "same seed, jobs 1 vs 2: summaries differ";
   p.seed = 6;

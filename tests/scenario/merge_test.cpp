@@ -9,6 +9,8 @@
 #include <sstream>
 #include <string>
 
+#include "scenario/summary_stats.hpp"
+
 namespace {
 namespace fs = std::filesystem;
 
@@ -71,12 +73,8 @@ TEST(Merge, PartialEnsemblesMergeIntoTheOneRunFiles) {
 // A summary without what differs between a merge and one run by design: the wall clock, the
 // provenance (its date), the realization range of a run and the parts of a merge.
 nlohmann::json physics_of(const fs::path& summary) {
-  nlohmann::json s = nlohmann::json::parse(slurp(summary));
-  for (const char* k :
-       {"wall_seconds", "wall_seconds_stderr", "wall_seconds_total", "collisions_per_second",
-        "collisions_per_second_stderr", "provenance", "realizations_range", "merged_from"})
-    s.erase(k);
-  for (const char* k : {"wall_seconds", "collisions_per_second"}) s["per_realization"].erase(k);
+  nlohmann::json s = hardshock::without_wall_clock(nlohmann::json::parse(slurp(summary)));
+  for (const char* k : {"provenance", "realizations_range", "merged_from"}) s.erase(k);
   return s;
 }
 

@@ -17,6 +17,7 @@
 #include "io/hdf5.hpp"
 #include "scenario/cooling.hpp"
 #include "scenario/equilibrium.hpp"
+#include "scenario/summary_stats.hpp"
 #include "theory/eos.hpp"
 #include "theory/maxwell.hpp"
 
@@ -47,10 +48,7 @@ std::vector<double> read(const fs::path& file, const std::string& name) {
 
 // The summary without wall-clock keys and without the observables' own keys.
 nlohmann::json without_observables(nlohmann::json s) {
-  for (const char* k : {"wall_seconds", "wall_seconds_stderr", "wall_seconds_total",
-                        "collisions_per_second", "collisions_per_second_stderr"})
-    s.erase(k);
-  for (const char* k : {"wall_seconds", "collisions_per_second"}) s["per_realization"].erase(k);
+  s = without_wall_clock(std::move(s));
   for (auto* o : {&s, &s["per_realization"]})  // the summary, and its per-realization table
     for (auto it = o->begin(); it != o->end();)
       if (it.key().rfind("pair_correlation", 0) == 0 ||
@@ -100,6 +98,7 @@ TEST_F(ObservablesTest, ContactValueEqualsTheCollisionFrequencyRatioAtEta04) {
   p.realizations = 8;
   p.sampling = 0.5;
   Config cfg = equilibrium_config(p);
+  cfg.set("observe.list=pair_correlation, velocity_distribution");
   cfg.set("observe.pair_correlation.interval=0.5");
   cfg.set("observe.velocity_distribution.interval=0");  // = sampling.interval
   nlohmann::json s;
@@ -208,6 +207,7 @@ TEST_F(ObservablesTest, BadObservableKeysAreConfigErrorsBeforeAnyRun) {
   p.eta = 0.3;
   p.realizations = 1;
   Config cfg = equilibrium_config(p);
+  cfg.set("observe.list=pair_correlation");
   cfg.set("observe.pair_correlation.r_max=50");  // beyond half the box (~13 d)
   try {
     run_equilibrium(cfg, RunOptions{});
@@ -220,6 +220,7 @@ TEST_F(ObservablesTest, BadObservableKeysAreConfigErrorsBeforeAnyRun) {
   unknown.set("observe.list=pair_correlation, vorticityy");
   EXPECT_THROW(run_equilibrium(unknown, RunOptions{}), ConfigError);
   Config wide = equilibrium_config(p);
+  wide.set("observe.list=pair_correlation");
   wide.set("observe.pair_correlation.bin_width=0.9");  // fewer bins than the contact fit needs
   EXPECT_THROW(run_equilibrium(wide, RunOptions{}), ConfigError);
 }
