@@ -1,0 +1,208 @@
+#!/usr/bin/env bash
+# Byte identity of two hardshock binaries (issue 13: a refactoring keeps every output).
+#
+#   scripts/byte_identity.sh BIN_A BIN_B [WORKDIR]
+#
+# Runs with each binary, in WORKDIR/a and WORKDIR/b (default: a fresh directory under /tmp), the
+# same small runs (each a few seconds): a shock ensemble (2 realizations, with the shock
+# observables vorticity, virial_pressure and upstream_noise), `analyze` of it, its two halves
+# (--realizations-range 0:1 and 1:2) and their `merge`, an equilibrium run and a cooling run
+# (with their default observables, and virial_pressure in equilibrium), an activated cooling run
+# (the activated reference ODE), and a two-point `sweep` (end-state registration: the elastic
+# plateau and the isotherm). Then compares every output file of a with the one of b and prints
+# one line per file: "identical" or "DIFFERENT". Exit 0 when every file is identical, 1
+# otherwise, 2 when a run fails.
+#
+# What legitimately differs between two builds is the provenance (io/provenance.*): the git
+# commit and dirty flag of the build in summary.json ("provenance": commit, dirty, and the UTC
+# "date"), in the HDF5 root attributes (hardshock_commit, hardshock_dirty) and in sweep.csv's
+# header line; and the wall-clock keys of summary.json (wall_seconds, *_per_second). Those are
+# left out of the comparison (and only those): a file equal to the byte is "identical"; an HDF5
+# file whose datasets and attributes are equal to the bit but for those two root attributes is
+# "identical (but for provenance)", likewise a JSON or CSV file.
+set -euo pipefail
+
+if [[ $# -lt 2 || $# -gt 3 ]]; then
+  echo "usage: scripts/byte_identity.sh BIN_A BIN_B [WORKDIR]" >&2
+  exit 2
+fi
+BIN_A=$(realpath "$1")
+BIN_B=$(realpath "$2")
+WORK=${3:-$(mktemp -d /tmp/byte_identity.XXXXXX)}
+mkdir -p "$WORK"
+WORK=$(realpath "$WORK")
+PY=/usr/bin/python3
+
+# The runs, in a directory of their own (relative paths, so both sides record the same ones).
+run_all() {
+  local bin=$1 dir=$2
+  rm -rf "$dir"
+  mkdir -p "$dir"
+  cd "$dir"
+  local common=(--progress=off)
+  local shock=(--set scenario=shock --set system.n=3000 --set run.thermalize=1
+               --set run.realizations=2 --set run.piston_displacement=16
+               --set piston.speed=12 --set collision.model=activated
+               --set collision.threshold=5 --set collision.restitution=0.9
+               --set "sampling.snapshot_times=[0.2]"
+               --set observe.list=vorticity,virial_pressure,upstream_noise)
+  "$bin" run "${shock[@]}" "${common[@]}" --out shock >/dev/null
+  "$bin" analyze shock >/dev/null
+  "$bin" run "${shock[@]}" "${common[@]}" --realizations-range 0:1 --out part0 >/dev/null
+  "$bin" run "${shock[@]}" "${common[@]}" --realizations-range 1:2 --out part1 >/dev/null
+  "$bin" merge part0 part1 --out merged >/dev/null
+  "$bin" run --set scenario=equilibrium --set system.n=1000 --set system.packing_fraction=0.3 \
+    --set collision.model=elastic --set run.thermalize=1 --set run.duration=10 \
+    --set run.realizations=2 --set sampling.interval=0.2 \
+    --set observe.list=pair_correlation,velocity_distribution,virial_pressure \
+    --set observe.pair_correlation.interval=0.5 --set observe.velocity_distribution.interval=0.5 \
+    "${common[@]}" --out equilibrium >/dev/null
+  "$bin" run --set scenario=cooling --set system.n=400 --set system.packing_fraction=0.1 \
+    --set collision.restitution=0.8 --set run.thermalize=1 --set run.duration=10 \
+    --set run.realizations=2 --set sampling.interval=0.25 \
+    --set observe.pair_correlation.interval=1 --set observe.velocity_distribution.interval=1 \
+    "${common[@]}" --out cooling >/dev/null
+  "$bin" run --set scenario=cooling --set system.n=400 --set system.packing_fraction=0.1 \
+    --set collision.model=activated --set collision.threshold=1 --set collision.restitution=0.8 \
+    --set run.thermalize=1 --set run.duration=4 --set run.realizations=2 \
+    --set sampling.interval=0.25 --set observe.list=none \
+    "${common[@]}" --out cooling_activated >/dev/null
+  printf 'scenario = "shock"\n[system]\nn = 1000\n[run]\nrealizations = 2\nthermalize = 1.0\npiston_displacement = 8.0\n[collision]\nthreshold = 5.0\n' >sweep.toml
+  "$bin" sweep sweep.toml --vary piston.speed=0.5,12 --out sweep >/dev/null 2>&1
+}
+
+for side in a b; do
+  bin=$BIN_A
+  [[ $side == b ]] && bin=$BIN_B
+  start=$(date +%s)
+  if ! (run_all "$bin" "$WORK/$side"); then
+    echo "byte_identity: a run of $bin failed (outputs in $WORK/$side)" >&2
+    exit 2
+  fi
+  echo "# $side: $("$bin" --version) ($(($(date +%s) - start)) s)"
+done
+
+"$PY" - "$WORK/a" "$WORK/b" <<'EOF'
+import json, os, sys
+
+import h5py
+import numpy as np
+
+a_root, b_root = sys.argv[1], sys.argv[2]
+# The provenance of the build and the wall clock: the only fields that may differ.
+H5_ROOT_ATTRS = {"hardshock_commit", "hardshock_dirty"}
+JSON_PROVENANCE = {"commit", "dirty", "date"}
+
+
+def is_wall_clock(key):
+    return "wall_seconds" in key or "per_second" in key
+
+
+def strip_json(v, top=True):
+    if isinstance(v, dict):
+        out = {}
+        for k, x in v.items():
+            if is_wall_clock(k):
+                continue
+            if k == "provenance" and isinstance(x, dict):
+                x = {p: y for p, y in x.items() if p not in JSON_PROVENANCE}
+            out[k] = strip_json(x, False)
+        return out
+    if isinstance(v, list):
+        return [strip_json(x, False) for x in v]
+    return v
+
+
+def value_bytes(v):
+    a = np.asarray(v)
+    return repr(a.tolist()).encode() if a.dtype.kind == "O" else a.dtype.str.encode() + a.tobytes()
+
+
+def attrs_equal(x, y, skip=()):
+    kx = sorted(k for k in x.keys() if k not in skip)
+    ky = sorted(k for k in y.keys() if k not in skip)
+    if kx != ky:
+        return False
+    for k in kx:
+        ax, ay = np.asarray(x[k]), np.asarray(y[k])
+        if ax.shape != ay.shape or value_bytes(ax) != value_bytes(ay):
+            return False
+    return True
+
+
+def h5_equal(pa, pb):
+    with h5py.File(pa, "r") as fa, h5py.File(pb, "r") as fb:
+        if not attrs_equal(fa.attrs, fb.attrs, H5_ROOT_ATTRS):
+            return False
+        names_a, names_b = [], []
+        fa.visit(names_a.append)
+        fb.visit(names_b.append)
+        if sorted(names_a) != sorted(names_b):
+            return False
+        for n in names_a:
+            oa, ob = fa[n], fb[n]
+            if type(oa) is not type(ob) or not attrs_equal(oa.attrs, ob.attrs):
+                return False
+            if isinstance(oa, h5py.Dataset):
+                if oa.dtype != ob.dtype or oa.shape != ob.shape:
+                    return False
+                if value_bytes(oa[()]) != value_bytes(ob[()]):
+                    return False
+    return True
+
+
+def csv_equal(pa, pb):
+    la, lb = open(pa, "rb").read().split(b"\n"), open(pb, "rb").read().split(b"\n")
+    if len(la) != len(lb):
+        return False
+    for x, y in zip(la, lb):
+        if x == y:
+            continue
+        # sweep.csv's first line: "# hardshock V commit C dirty D build_type ..."
+        if not (x.startswith(b"# hardshock ") and y.startswith(b"# hardshock ")):
+            return False
+        wx, wy = x.split(b" "), y.split(b" ")
+        for w in (wx, wy):
+            for key in (b"commit", b"dirty"):
+                if key in w and w.index(key) + 1 < len(w):
+                    w[w.index(key) + 1] = b"*"
+        if wx != wy:
+            return False
+    return True
+
+
+def files(root):
+    out = []
+    for d, _, fs in os.walk(root):
+        for f in fs:
+            out.append(os.path.relpath(os.path.join(d, f), root))
+    return sorted(out)
+
+
+fa, fb = files(a_root), files(b_root)
+bad = 0
+for rel in sorted(set(fa) | set(fb)):
+    pa, pb = os.path.join(a_root, rel), os.path.join(b_root, rel)
+    if rel not in fb or rel not in fa:
+        print(f"DIFFERENT  {rel} (only in {'a' if rel in fa else 'b'})")
+        bad += 1
+        continue
+    if open(pa, "rb").read() == open(pb, "rb").read():
+        print(f"identical  {rel}")
+        continue
+    if rel.endswith(".h5"):
+        same = h5_equal(pa, pb)
+    elif rel.endswith(".json"):
+        same = json.dumps(strip_json(json.load(open(pa)))) == json.dumps(strip_json(json.load(open(pb))))
+    elif rel.endswith(".csv"):
+        same = csv_equal(pa, pb)
+    else:
+        same = False
+    if same:
+        print(f"identical  {rel} (but for provenance / wall clock)")
+    else:
+        print(f"DIFFERENT  {rel}")
+        bad += 1
+print(f"# {len(set(fa) | set(fb))} files, {bad} different")
+sys.exit(1 if bad else 0)
+EOF
