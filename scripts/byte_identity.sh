@@ -15,7 +15,8 @@
 #
 # What legitimately differs between two builds is the provenance (io/provenance.*): the git
 # commit and dirty flag of the build in summary.json ("provenance": commit, dirty, and the UTC
-# "date"), in the HDF5 root attributes (hardshock_commit, hardshock_dirty) and in sweep.csv's
+# "date"), in the HDF5 root attributes (hardshock_commit, hardshock_dirty; H5MD files: commit and
+# dirty of /h5md/creator) and in sweep.csv's
 # header line; and the wall-clock keys of summary.json (wall_seconds, *_per_second). Those are
 # left out of the comparison (and only those): a file equal to the byte is "identical"; an HDF5
 # file whose datasets and attributes are equal to the bit but for those two root attributes is
@@ -91,6 +92,7 @@ import numpy as np
 a_root, b_root = sys.argv[1], sys.argv[2]
 # The provenance of the build and the wall clock: the only fields that may differ.
 H5_ROOT_ATTRS = {"hardshock_commit", "hardshock_dirty"}
+H5MD_CREATOR_ATTRS = {"commit", "dirty"}  # snapshots.h5 (H5MD): /h5md/creator
 JSON_PROVENANCE = {"commit", "dirty", "date"}
 
 
@@ -113,26 +115,33 @@ def strip_json(v, top=True):
     return v
 
 
-def value_bytes(v):
+def value_bytes(v, f):
+    """The value's bytes; object references (dimension scales) as the paths they point to."""
     a = np.asarray(v)
-    return repr(a.tolist()).encode() if a.dtype.kind == "O" else a.dtype.str.encode() + a.tobytes()
+
+    def obj(x):
+        if isinstance(x, h5py.Reference):
+            return f[x].name if x else None
+        return x
+
+    if a.dtype.names:  # compound (REFERENCE_LIST of a dimension scale: reference, index)
+        return repr([[value_bytes(a[n], f) for n in a.dtype.names]]).encode()
+    if a.dtype.kind == "O":
+        return repr([obj(x) for x in a.ravel().tolist()]).encode()
+    return a.dtype.str.encode() + repr(a.shape).encode() + a.tobytes()
 
 
-def attrs_equal(x, y, skip=()):
+def attrs_equal(x, y, fx, fy, skip=()):
     kx = sorted(k for k in x.keys() if k not in skip)
     ky = sorted(k for k in y.keys() if k not in skip)
     if kx != ky:
         return False
-    for k in kx:
-        ax, ay = np.asarray(x[k]), np.asarray(y[k])
-        if ax.shape != ay.shape or value_bytes(ax) != value_bytes(ay):
-            return False
-    return True
+    return all(value_bytes(x[k], fx) == value_bytes(y[k], fy) for k in kx)
 
 
 def h5_equal(pa, pb):
     with h5py.File(pa, "r") as fa, h5py.File(pb, "r") as fb:
-        if not attrs_equal(fa.attrs, fb.attrs, H5_ROOT_ATTRS):
+        if not attrs_equal(fa.attrs, fb.attrs, fa, fb, H5_ROOT_ATTRS):
             return False
         names_a, names_b = [], []
         fa.visit(names_a.append)
@@ -141,12 +150,13 @@ def h5_equal(pa, pb):
             return False
         for n in names_a:
             oa, ob = fa[n], fb[n]
-            if type(oa) is not type(ob) or not attrs_equal(oa.attrs, ob.attrs):
+            skip = H5MD_CREATOR_ATTRS if n == "h5md/creator" else ()
+            if type(oa) is not type(ob) or not attrs_equal(oa.attrs, ob.attrs, fa, fb, skip):
                 return False
             if isinstance(oa, h5py.Dataset):
                 if oa.dtype != ob.dtype or oa.shape != ob.shape:
                     return False
-                if value_bytes(oa[()]) != value_bytes(ob[()]):
+                if value_bytes(oa[()], fa) != value_bytes(ob[()], fb):
                     return False
     return True
 
