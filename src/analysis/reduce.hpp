@@ -20,9 +20,9 @@
 namespace hardshock::analysis {
 
 /// Strips a reduced set keeps: the piston strip 0 and the strips 1..3 where `hardshock sweep`
-/// registers the end state (scenario/sweep.cpp).
+/// registers the end state (analysis/end_state.cpp).
 inline constexpr std::size_t kReducedStrips = 4;
-/// The registration strips [first, end) (cli/sweep_command.cpp, measure_end_state).
+/// The registration strips [first, end) (analysis/end_state.cpp, measure_end_state).
 inline constexpr std::size_t kRegisterFirstStrip = 1, kRegisterEndStrip = 4;
 
 /// The fields.h5 datasets the report reads (those absent in a run are skipped).

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "cli/usage.hpp"
+#include "cli/options.hpp"
 #include "hydro/compare.hpp"
 #include "hydro/piston.hpp"
 #include "io/atomic_file.hpp"
@@ -40,47 +40,31 @@ Exit codes: 0 success, 1 the solver failed, 2 bad input (one line on stderr, not
 )";
 
 int hydro_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  std::string config_path, out_dir = "runs/hydro";
-  std::vector<std::string> sets;
+  ConfigArgs config;
+  std::string out_dir = "runs/hydro";
   Config cfg;
   hydro::PistonSetup setup;
-  try {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      auto value = [&](const char* name) -> std::string {
-        if (i + 1 >= args.size())
-          throw UsageError(std::string("option ") + name + " needs a value");
-        return args[++i];
-      };
-      if (a == "-h" || a == "--help") {
-        out << kHydroHelp;
+  bool help = false;
+  const int bad = exit_on_bad_usage(err, [&] {
+    for (ArgWalk a(args); a.next();) {
+      if (a.help()) {
+        help = true;
         return 0;
-      } else if (a == "--set") {
-        sets.push_back(value("--set"));
-      } else if (a.rfind("--set=", 0) == 0) {
-        sets.push_back(a.substr(6));
-      } else if (a == "--out") {
-        out_dir = value("--out");
-      } else if (a.rfind("--out=", 0) == 0) {
-        out_dir = a.substr(6);
-      } else if (!a.empty() && a[0] == '-') {
-        throw UsageError("option " + a + " is unknown (see hardshock hydro --help)");
-      } else if (config_path.empty()) {
-        config_path = a;
-      } else {
-        throw UsageError("hydro takes one config file (got " + config_path + " and " + a + ")");
+      } else if (a.option("--out")) {
+        out_dir = a.value();
+      } else if (!config.take(a)) {
+        throw a.unknown("hydro");
       }
     }
-    cfg = Config::load(config_path);
-    for (const auto& s : sets) cfg.set(s);
+    cfg = config.load();
     cfg.validate();
     setup = hydro::PistonSetup::from(cfg);
-  } catch (const UsageError& e) {
-    err << "hardshock hydro: " << e.what() << "\n";
-    return 2;
-  } catch (const ConfigError& e) {
-    err << "hardshock: " << e.what() << "\n";
-    return 2;
+    return 0;
+  });
+  if (bad != 0) return bad;
+  if (help) {
+    out << kHydroHelp;
+    return 0;
   }
   try {
     const hydro::PistonResult r = hydro::solve_piston(setup);
@@ -147,23 +131,16 @@ int compare_command(const std::vector<std::string>& args, std::ostream& out, std
   std::string out_file;
   bool series = true;
   try {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      if (a == "-h" || a == "--help") {
+    for (ArgWalk a(args); a.next();) {
+      if (a.help()) {
         out << kCompareHelp;
         return 0;
-      }
-      if (a == "--brief") {
+      } else if (a.flag("--brief")) {
         series = false;
-        continue;
-      }
-      if (a == "--times" || a == "--out") {
-        if (i + 1 >= args.size()) throw UsageError("option " + a + " needs a value");
-        const std::string v = args[++i];
-        if (a == "--out") {
-          out_file = v;
-          continue;
-        }
+      } else if (a.option("--out")) {
+        out_file = a.value();
+      } else if (a.option("--times")) {
+        const std::string& v = a.value();
         std::size_t pos = 0;
         while (pos <= v.size()) {
           const std::size_t comma = std::min(v.find(',', pos), v.size());
@@ -176,10 +153,10 @@ int compare_command(const std::vector<std::string>& args, std::ostream& out, std
           times.push_back(x);
           pos = comma + 1;
         }
-      } else if (!a.empty() && a[0] == '-') {
-        throw UsageError("option " + a + " is unknown (see hardshock compare --help)");
+      } else if (a.is_option()) {
+        throw a.unknown("compare");
       } else {
-        dirs.push_back(a);
+        dirs.push_back(a.arg());
       }
     }
     if (dirs.size() != 2)

@@ -12,7 +12,7 @@
 #include <sstream>
 #include <thread>
 
-#include "cli/usage.hpp"
+#include "cli/options.hpp"
 #include "io/atomic_file.hpp"
 #include "io/config.hpp"
 #include "io/provenance.hpp"
@@ -86,16 +86,6 @@ std::string read_text(const std::filesystem::path& p) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-unsigned parse_jobs(const std::string& v) {
-  try {
-    std::size_t pos = 0;
-    const long j = std::stol(v, &pos);
-    if (pos != v.size() || j < 1 || j > 1024) throw 0;
-    return static_cast<unsigned>(j);
-  } catch (...) {
-    throw UsageError("option --jobs = " + v + " is out of range: allowed an integer in [1, 1024]");
-  }
-}
 ProgressMode parse_progress(const std::string& v) {
   ProgressBoard::instance().set_lines_gap(30.0);
   if (v.rfind("lines:", 0) == 0) {
@@ -127,58 +117,41 @@ void refuse_finished(const std::string& dir, bool overwrite, const char* command
 
 int execute(const Config& cfg, RunOptions opt, const std::string& out_dir,
             double checkpoint_interval, std::ostream& out, std::ostream& err);
-int resume_command(const std::string& resume, const std::string& config_path,
-                   const std::vector<std::string>& sets, const std::string& out_dir,
-                   const std::string& range, bool skip_if_done, RunOptions opt, std::ostream& out,
-                   std::ostream& err);
+int resume_command(const std::string& resume, const ConfigArgs& given_config,
+                   const std::string& out_dir, const std::string& range, bool skip_if_done,
+                   RunOptions opt, std::ostream& out, std::ostream& err);
 }  // namespace
 
 int run_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   namespace fs = std::filesystem;
-  std::string config_path, out_dir, range, resume;
-  std::vector<std::string> sets;
+  ConfigArgs config;
+  std::string out_dir, range, resume;
   RunOptions opt;
   bool skip_if_done = false, overwrite = false;
   std::string progress = "auto";
-  try {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      auto value = [&](const char* name) -> std::string {
-        if (i + 1 >= args.size())
-          throw UsageError(std::string("option ") + name + " needs a value");
-        return args[++i];
-      };
-      if (a == "-h" || a == "--help") {
+  return exit_on_bad_usage(err, [&]() -> int {
+    for (ArgWalk a(args); a.next();) {
+      if (a.help()) {
         out << kRunHelp;
         return 0;
-      } else if (a == "--set") {
-        sets.push_back(value("--set"));
-      } else if (a.rfind("--set=", 0) == 0) {
-        sets.push_back(a.substr(6));
-      } else if (a == "--out") {
-        out_dir = value("--out");
-      } else if (a == "--skip-if-done") {
+      } else if (a.option("--out")) {
+        out_dir = a.value();
+      } else if (a.flag("--skip-if-done")) {
         skip_if_done = true;
-      } else if (a == "--overwrite") {
+      } else if (a.flag("--overwrite")) {
         overwrite = true;
-      } else if (a == "--progress") {
-        progress = value("--progress");
-      } else if (a.rfind("--progress=", 0) == 0) {
-        progress = a.substr(11);
-      } else if (a == "--check") {
+      } else if (a.option("--progress")) {
+        progress = a.value();
+      } else if (a.flag("--check")) {
         opt.check = true;
-      } else if (a == "--jobs") {
-        opt.jobs = parse_jobs(value("--jobs"));
-      } else if (a == "--realizations-range") {
-        range = value("--realizations-range");
-      } else if (a == "--resume") {
-        resume = value("--resume");
-      } else if (!a.empty() && a[0] == '-') {
-        throw UsageError("option " + a + " is unknown (see hardshock run --help)");
-      } else if (config_path.empty()) {
-        config_path = a;
-      } else {
-        throw UsageError("argument '" + a + "' is unexpected: one CONFIG file at most");
+      } else if (a.option("--jobs")) {
+        opt.jobs = parse_jobs(a.value());
+      } else if (a.option("--realizations-range")) {
+        range = a.value();
+      } else if (a.option("--resume")) {
+        resume = a.value();
+      } else if (!config.take(a)) {
+        throw a.unknown("run");
       }
     }
     opt.progress = parallel::rank() == 0 ? parse_progress(progress) : ProgressMode::Off;
@@ -187,10 +160,9 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
         throw UsageError(
             "option --overwrite is not allowed with --resume: the run keeps the options it was "
             "started with");
-      return resume_command(resume, config_path, sets, out_dir, range, skip_if_done, opt, out, err);
+      return resume_command(resume, config, out_dir, range, skip_if_done, opt, out, err);
     }
-    Config cfg = Config::load(config_path);
-    for (const auto& s : sets) cfg.set(s);
+    Config cfg = config.load();
     cfg.validate();
     const std::int64_t nreal = cfg.integer("run.realizations");
     opt.first_realization = 0;
@@ -248,13 +220,7 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
       parallel::barrier();
     }
     return execute(cfg, opt, out_dir, interval, out, err);
-  } catch (const ConfigError& e) {
-    err << "hardshock: " << e.what() << "\n";
-    return 2;
-  } catch (const UsageError& e) {
-    err << "hardshock: " << e.what() << "\n";
-    return 2;
-  }
+  });
 }
 
 namespace {
@@ -313,14 +279,14 @@ int execute(const Config& cfg, RunOptions opt, const std::string& out_dir,
   return 0;
 }
 
-int resume_command(const std::string& resume, const std::string& config_path,
-                   const std::vector<std::string>& sets, const std::string& out_dir,
-                   const std::string& range, bool skip_if_done, RunOptions opt, std::ostream& out,
-                   std::ostream& err) {
+int resume_command(const std::string& resume, const ConfigArgs& given_config,
+                   const std::string& out_dir, const std::string& range, bool skip_if_done,
+                   RunOptions opt, std::ostream& out, std::ostream& err) {
   namespace fs = std::filesystem;
+  const std::string& config_path = given_config.path;
+  const std::vector<std::string>& sets = given_config.sets;
   // The CONFIG file and --set must parse whatever else is wrong (their errors come first).
-  Config given = Config::load(config_path);
-  for (const auto& s : sets) given.set(s);
+  Config given = given_config.load();
   const char* const kKeeps =
       " is not allowed with --resume: the run keeps the options it was started with";
   if (!range.empty()) throw UsageError(std::string("option --realizations-range") + kKeeps);

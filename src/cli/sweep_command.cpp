@@ -8,7 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cli/usage.hpp"
+#include "analysis/end_state.hpp"
+#include "cli/options.hpp"
 #include "io/atomic_file.hpp"
 #include "io/config.hpp"
 #include "io/hdf5.hpp"
@@ -21,108 +22,6 @@ namespace hardshock {
 namespace fs = std::filesystem;
 
 namespace {
-// Strips 1..3 (0.5–2 lambda1 from the piston): next to the piston, clear of the one-strip
-// wall layer where hard disks order against the piston face.
-constexpr std::size_t kFirstStrip = 1, kEndStrip = 4;
-
-// A number from a summary; NaN where it is missing or null (JSON has no NaN: dump writes null).
-double number(const nlohmann::json& j, const char* key) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_number() ? it->get<double>() : NAN;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-}  // namespace
-
-EndStateMeasurement measure_end_state(const std::string& run_dir) {
-  const nlohmann::json summary =
-      nlohmann::json::parse(read_text(fs::path(run_dir) / "summary.json"));
-  auto f = io::h5::File::open_read(fs::path(run_dir) / "fields.h5");
-  const Config cfg = [&] {
-    const fs::path tmp = fs::path(run_dir) / "config.toml";
-    return Config::load(tmp.string());
-  }();
-  const double ustar = cfg.real("collision.threshold");
-  const double ea = 0.5 * ustar * ustar;
-  const auto t = f.open_dataset("piston_frame/time").read<double>().data;
-  const auto rho = f.open_dataset("piston_frame/density").read<double>();
-  const auto rho_se = f.open_dataset("piston_frame/density_stderr").read<double>();
-  const auto p = f.open_dataset("piston_frame/pressure").read<double>();
-  const auto p_se = f.open_dataset("piston_frame/pressure_stderr").read<double>();
-  const auto T = f.open_dataset("piston_frame/temperature").read<double>();
-  const std::size_t K = t.size(), S = rho.shape[1];
-  auto near_piston = [&](const io::h5::Array<double>& a, std::size_t k) {
-    double s = 0, n = 0;
-    for (std::size_t i = kFirstStrip; i < std::min(kEndStrip, S); ++i)
-      if (std::isfinite(a.data[k * S + i])) {
-        s += a.data[k * S + i];
-        n += 1;
-      }
-    return n > 0 ? s / n : NAN;
-  };
-  auto near_piston_se = [&](const io::h5::Array<double>& a, std::size_t k) {
-    double s = 0, n = 0;  // errors of neighbouring strips are correlated: no 1/sqrt(n) gain
-    for (std::size_t i = kFirstStrip; i < std::min(kEndStrip, S); ++i)
-      if (std::isfinite(a.data[k * S + i])) {
-        s += a.data[k * S + i];
-        n += 1;
-      }
-    return n > 0 ? s / n : NAN;
-  };
-  // Piston temperature over E_A (T = (T/T1) * T1, T1 = 1/2).
-  std::vector<double> tp(K);
-  for (std::size_t k = 0; k < K; ++k) tp[k] = 0.5 * near_piston(T, k) / ea;
-  EndStateMeasurement m;
-  std::size_t k_reg = 0;
-  for (std::size_t k = 0; k < K; ++k)
-    if (std::isfinite(tp[k])) k_reg = k;  // the last sample taken (a halted run ends early)
-  bool exceeded = false, found = false;
-  for (std::size_t k = 1; k < K; ++k) {
-    if (!std::isfinite(tp[k])) continue;
-    if (tp[k] > theory::kRelaxedEnergyFraction)
-      exceeded = true;
-    else if (exceeded) {
-      k_reg = k;
-      found = true;
-      break;
-    }
-  }
-  if (found) {
-    m.registration = "isotherm_8pct";
-  } else if (!exceeded) {
-    m.registration = "elastic_plateau";
-  } else {
-    m.registration = "not_relaxed";
-  }
-  m.time = t[k_reg];
-  m.temperature_over_activation = tp[k_reg];
-  if (m.registration == "elastic_plateau") {
-    // The elastic end state: the plateau between piston and front at the end (summary).
-    m.density_ratio = number(summary, "post_shock_density_ratio");
-    m.density_ratio_stderr = number(summary, "post_shock_density_ratio_stderr");
-    const double T2 = number(summary, "post_shock_temperature_ratio");
-    const double eta1 = cfg.real("system.packing_fraction");
-    const double eta2 = eta1 * m.density_ratio;
-    m.pressure_ratio = m.density_ratio * T2 * std::pow((1 - eta1) / (1 - eta2), 2);
-    m.pressure_ratio_stderr =
-        m.pressure_ratio * std::hypot(m.density_ratio_stderr / m.density_ratio,
-                                      number(summary, "post_shock_temperature_ratio_stderr") / T2);
-  } else {
-    m.density_ratio = near_piston(rho, k_reg);
-    m.density_ratio_stderr = near_piston_se(rho_se, k_reg);
-    m.pressure_ratio = near_piston(p, k_reg);
-    m.pressure_ratio_stderr = near_piston_se(p_se, k_reg);
-  }
-  return m;
-}
-
-namespace {
-using hardshock::UsageError;
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
@@ -141,19 +40,13 @@ std::string fmt(double v) {
 }  // namespace
 
 int sweep_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  std::string config_path, vary, out_dir;
-  std::vector<std::string> sets;
+  ConfigArgs config;
+  std::string vary, out_dir;
   unsigned jobs = 1;
   bool overwrite = false;
-  try {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      auto value = [&](const char* name) -> std::string {
-        if (i + 1 >= args.size())
-          throw UsageError(std::string("option ") + name + " needs a value");
-        return args[++i];
-      };
-      if (a == "-h" || a == "--help") {
+  return exit_on_bad_usage(err, [&]() -> int {
+    for (ArgWalk a(args); a.next();) {
+      if (a.help()) {
         out << "usage: hardshock sweep CONFIG.toml --vary KEY=V1,V2,... [--set KEY=VALUE]... "
                "[--out DIR] [--jobs J]\n\n"
                "Runs one shock ensemble per value of KEY into DIR/KEY=V/ (finished points, whose\n"
@@ -167,33 +60,19 @@ int sweep_command(const std::vector<std::string>& args, std::ostream& out, std::
                "One --vary per sweep. A point directory holding a finished run of another\n"
                "config is not replaced unless --overwrite is given (exit 2).\n";
         return 0;
-      } else if (a == "--vary") {
-        const std::string v = value("--vary");
+      } else if (a.option("--vary")) {
         if (!vary.empty())
-          throw UsageError("option --vary = '" + v + "' is a second --vary (the first: '" + vary +
-                           "'): allowed one varied key per sweep");
-        vary = v;
-      } else if (a == "--overwrite") {
+          throw UsageError("option --vary = '" + a.value() + "' is a second --vary (the first: '" +
+                           vary + "'): allowed one varied key per sweep");
+        vary = a.value();
+      } else if (a.flag("--overwrite")) {
         overwrite = true;
-      } else if (a == "--set") {
-        sets.push_back(value("--set"));
-      } else if (a == "--out") {
-        out_dir = value("--out");
-      } else if (a == "--jobs") {
-        const std::string v = value("--jobs");
-        try {
-          jobs = static_cast<unsigned>(std::stoul(v));
-        } catch (...) {
-          jobs = 0;
-        }
-        if (jobs < 1 || jobs > 1024)
-          throw UsageError("option --jobs = " + v + " is out of range: allowed [1, 1024]");
-      } else if (!a.empty() && a[0] == '-') {
-        throw UsageError("option " + a + " is unknown (see hardshock sweep --help)");
-      } else if (config_path.empty()) {
-        config_path = a;
-      } else {
-        throw UsageError("argument '" + a + "' is unexpected");
+      } else if (a.option("--out")) {
+        out_dir = a.value();
+      } else if (a.option("--jobs")) {
+        jobs = parse_jobs(a.value());
+      } else if (!config.take(a)) {
+        throw a.unknown("sweep");
       }
     }
     const auto eq = vary.find('=');
@@ -204,8 +83,7 @@ int sweep_command(const std::vector<std::string>& args, std::ostream& out, std::
     // Resolve and validate every point before running any.
     std::vector<Config> points;
     for (const auto& v : values) {
-      Config c = Config::load(config_path);
-      for (const auto& s : sets) c.set(s);
+      Config c = config.load();
       c.set(key + "=" + v);
       c.set("scenario=shock");
       c.validate();
@@ -225,11 +103,7 @@ int sweep_command(const std::vector<std::string>& args, std::ostream& out, std::
     fs::create_directories(out_dir);
     // Provenance: the build, and the sweep's base config (CONFIG and --set, before --vary).
     std::string base_toml;
-    {
-      Config base = Config::load(config_path);
-      for (const auto& s : sets) base.set(s);
-      base_toml = base.to_toml(false);
-    }
+    { base_toml = config.load().to_toml(false); }
     const io::Provenance& prov = io::build_provenance();
     std::ostringstream csv;
     csv << "# hardshock " << prov.version << " commit " << prov.commit << " dirty " << prov.dirty
@@ -276,8 +150,8 @@ int sweep_command(const std::vector<std::string>& args, std::ostream& out, std::
         if (parallel::rank() != 0) continue;
         err << "hardshock sweep: " << key << " = " << values[q] << " already done\n";
       }
-      const nlohmann::json s = nlohmann::json::parse(read_text(dir / "summary.json"));
-      const EndStateMeasurement m = measure_end_state(dir.string());
+      const nlohmann::json s = analysis::read_summary(dir.string());
+      const analysis::EndStateMeasurement m = analysis::measure_end_state(dir.string());
       const double up = c.real("piston.speed"), us = c.real("collision.threshold");
       const double eta1 = c.real("system.packing_fraction");
       const auto el = theory::elastic_shock(up, eta1);
@@ -294,14 +168,14 @@ int sweep_command(const std::vector<std::string>& args, std::ostream& out, std::
                             us > 0 ? up / us : NAN,
                             0.0,
                             m.time,
-                            number(s, "shock_speed"),
-                            number(s, "shock_speed_stderr"),
+                            analysis::summary_number(s, "shock_speed"),
+                            analysis::summary_number(s, "shock_speed_stderr"),
                             m.density_ratio,
                             m.density_ratio_stderr,
                             m.pressure_ratio,
                             m.pressure_ratio_stderr,
                             1.0 / m.density_ratio,
-                            number(s, "piston_kinetic_energy_over_activation"),
+                            analysis::summary_number(s, "piston_kinetic_energy_over_activation"),
                             el.shock_speed,
                             el.density_ratio,
                             el.pressure_ratio,
@@ -365,13 +239,7 @@ int sweep_command(const std::vector<std::string>& args, std::ostream& out, std::
     }
     out << csv.str();
     return 0;
-  } catch (const ConfigError& e) {
-    err << "hardshock: " << e.what() << "\n";
-    return 2;
-  } catch (const UsageError& e) {
-    err << "hardshock: " << e.what() << "\n";
-    return 2;
-  }
+  });
 }
 
 }  // namespace hardshock

@@ -45,6 +45,11 @@ double helfand_pressure(double number_density, double temperature, double eta) {
   return number_density * temperature * helfand_z(eta);
 }
 
+double helfand_pressure_ratio(double density_ratio, double temperature_ratio, double eta1) {
+  const double eta2 = eta1 * density_ratio;
+  return density_ratio * temperature_ratio * std::pow((1 - eta1) / (1 - eta2), 2);
+}
+
 double helfand_s0(double eta) {
   return std::pow(1.0 - eta, 3) / (1.0 + eta);
 }

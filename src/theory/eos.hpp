@@ -16,6 +16,12 @@ double helfand_z(double eta);
 /// temperature in any units, p in their product (rho1 T1 with rho / rho1 and T / T1).
 double helfand_pressure(double number_density, double temperature, double eta);
 
+/// Pressure ratio p2/p1 of two Helfand states of one gas, state 1 at packing fraction eta1 and
+/// state 2 at rho2/rho1 = density_ratio, T2/T1 = temperature_ratio:
+/// p2/p1 = (rho2/rho1)(T2/T1) Z(eta2)/Z(eta1) = (rho2/rho1)(T2/T1) ((1 - eta1)/(1 - eta2))^2,
+/// eta2 = eta1 rho2/rho1 (the end state `hardshock sweep` registers on the elastic plateau).
+double helfand_pressure_ratio(double density_ratio, double temperature_ratio, double eta1);
+
 /// Long-wavelength structure factor of the Helfand gas, S0 = T (dn/dp)_T = 1 / d(eta Z)/d eta =
 /// (1 - eta)^3 / (1 + eta): count fluctuations in cells much larger than d are S0 times Poisson.
 double helfand_s0(double eta);
