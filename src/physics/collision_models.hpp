@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "physics/collision_rules.hpp"
+#include "theory/cooling_reference.hpp"
 
 namespace hardshock {
 
@@ -24,13 +25,8 @@ struct CollisionParameter {
   std::string_view unit, help;
 };
 
-/// What the homogeneous kinetic theory (Maxwellian velocities) says about a model's cooling.
-enum class CoolingTheory {
-  kElastic,              ///< no dissipation: T = const
-  kConstantRestitution,  ///< every collision at restitution(): Haff's law (with its a2)
-  kActivated,            ///< restitution() when |g_n| >= threshold(): the activated-cooling ODE
-  kUnknown,              ///< no theory here: no cooling reference, no continuum model
-};
+/// The homogeneous cooling law a model follows (theory/cooling_reference.hpp).
+using theory::CoolingTheory;
 
 /// Reads a parameter's value by key (the config, in practice).
 using ParameterReader = std::function<double(std::string_view key)>;

@@ -22,7 +22,7 @@
 #include "scenario/phases.hpp"
 #include "scenario/summary_stats.hpp"
 #include "stats/mean_stderr.hpp"
-#include "theory/activation.hpp"
+#include "theory/cooling_reference.hpp"
 #include "theory/haff.hpp"
 
 namespace hardshock {
@@ -30,54 +30,6 @@ namespace cooling {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-}
-
-double effective_restitution(const Config& cfg) {
-  return collision_model_of(cfg).restitution(parameters_of(cfg));
-}
-
-std::vector<double> reference_temperature(const Config& cfg, const std::vector<double>& t,
-                                          std::string* name) {
-  const CollisionModel& model = collision_model_of(cfg);
-  const double eps = effective_restitution(cfg);
-  std::vector<double> out(t.size());
-  switch (model.theory) {
-    case CoolingTheory::kElastic:
-    case CoolingTheory::kConstantRestitution:
-      if (name) *name = "haff";
-      for (std::size_t k = 0; k < t.size(); ++k) out[k] = theory::haff_temperature_ratio(eps, t[k]);
-      return out;
-    case CoolingTheory::kUnknown:
-      // No homogeneous theory for this model: no reference, and no clustering onset from it.
-      if (name) *name = "none";
-      out.assign(t.size(), kNaN);
-      return out;
-    case CoolingTheory::kActivated:
-      break;
-  }
-  if (name) *name = "activated_homogeneous";
-  const double ustar = model.threshold(parameters_of(cfg));
-  // theta = T/T1, T1 = 1/2: omega = sqrt(theta) (1/tau1), u_rms^2 = 2 T = theta, y = u*^2 / (2
-  // theta).
-  auto rate = [&](double theta) {
-    if (theta <= 0) return 0.0;
-    const double y = theory::activation_parameter(ustar, std::sqrt(theta));
-    return -theory::cooling_rate(eps, std::sqrt(theta), y) * theta;
-  };
-  double theta = 1.0, now = 0.0;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    const double span = t[k] - now;
-    const auto steps = static_cast<std::size_t>(std::ceil(std::max(0.0, span) / 0.01));
-    const double h = steps ? span / static_cast<double>(steps) : 0.0;
-    for (std::size_t s = 0; s < steps; ++s) {
-      const double k1 = rate(theta), k2 = rate(theta + 0.5 * h * k1),
-                   k3 = rate(theta + 0.5 * h * k2), k4 = rate(theta + h * k3);
-      theta += h * (k1 + 2 * k2 + 2 * k3 + k4) / 6.0;
-    }
-    now = t[k];
-    out[k] = theta;
-  }
-  return out;
 }
 
 std::vector<double> local_time(const std::vector<double>& t, const std::vector<double>& ratio) {
@@ -209,7 +161,7 @@ class Cooling {
         dur_(cfg.real("run.duration")),
         dt_(cfg.real("sampling.interval")),
         times_(cooling::sample_times(dur_, dt_)),
-        eps_(cooling::effective_restitution(cfg)),
+        eps_(cooling_theory_of(cfg).restitution),
         threshold_(cfg.real("cooling.clustering_threshold")),
         measurement_(observable_setup(cfg, g_, 0.0, times_.back())) {}
   const Config& config() const { return cfg_; }
@@ -378,7 +330,9 @@ nlohmann::json Cooling::write(const Ensemble& e, io::OutputDir& dir) const {
     haff_local[s] = theory::haff_local_time(eps_, times_[s]);
   }
   std::string ref_name;
-  const std::vector<double> ref = cooling::reference_temperature(cfg_, times_, &ref_name);
+  const CoolingTheoryInputs law = cooling_theory_of(cfg_);
+  const std::vector<double> ref = theory::cooling_reference_temperature(
+      law.theory, law.restitution, law.threshold, times_, &ref_name);
   // Onset from the ensemble-mean energy (less noisy than any one realization).
   const double t_clust = cooling::departure_time(times_, T, ref, threshold_);
   const double t_clust_local = cooling::interpolate(times_, tl, t_clust);

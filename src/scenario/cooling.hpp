@@ -20,7 +20,7 @@
 // energy_dissipated, wall_seconds, collisions_per_second, ... (see run_cooling).
 //
 // For collision.model = "activated" the reference is the Maxwellian homogeneous ODE (see
-// reference_temperature); the threshold depletes the fast tail, so a 5% departure there also
+// theory/cooling_reference.hpp); the threshold depletes the fast tail, so a 5% departure there also
 // measures non-Maxwellian cooling, not only clustering (compare clustering_time_coarse and
 // temperature_coarse, which exclude flow energy). The elastic thermalization should be long
 // enough for a Maxwellian (the lattice start's kurtosis relaxes as ~exp(-0.46 t); the default
@@ -50,16 +50,6 @@ namespace cooling {
 
 /// Relative departure from the reference law that marks the clustering onset (Mitrano et al. 2011).
 inline constexpr double kClusteringThreshold = 0.05;
-
-/// The restitution the theory uses: collision.restitution, or 1 for the elastic model.
-double effective_restitution(const Config& cfg);
-
-/// The homogeneous-cooling reference T/T1 at times t (tau1): Haff's law with a2 for
-/// restitution, tc and elastic; for activated the homogeneous ODE
-/// dT/dt = -(1 - eps^2) (omega/2) F(y) T, omega = sqrt(T/T1), y = u*^2 / (4 T), T1 = 1/2
-/// (Maxwellian, no a2), integrated by RK4. Returns "haff" or "activated_homogeneous" in `name`.
-std::vector<double> reference_temperature(const Config& cfg, const std::vector<double>& t,
-                                          std::string* name = nullptr);
 
 /// t'(t) = int_0^t sqrt(ratio) dt by the trapezoid rule over the samples (t[0] = 0).
 std::vector<double> local_time(const std::vector<double>& t, const std::vector<double>& ratio);

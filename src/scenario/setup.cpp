@@ -23,6 +23,13 @@ ParameterReader parameters_of(const Config& cfg) {
   return [&cfg](std::string_view key) { return cfg.real(std::string(key)); };
 }
 
+CoolingTheoryInputs cooling_theory_of(const Config& cfg) {
+  const CollisionModel& model = collision_model_of(cfg);
+  const ParameterReader p = parameters_of(cfg);
+  return {
+      .theory = model.theory, .restitution = model.restitution(p), .threshold = model.threshold(p)};
+}
+
 Boundaries boundaries_from(const Config& cfg, const SystemGeometry& g) {
   Boundaries b;
   b.lx = g.lx;

@@ -22,6 +22,14 @@ CollisionRule rule_from(const Config& cfg);
 /// (valid while `cfg` lives).
 const CollisionModel& collision_model_of(const Config& cfg);
 ParameterReader parameters_of(const Config& cfg);
+/// What the homogeneous kinetic theory uses of the configured model: its cooling law, the
+/// restitution (1 for elastic) and the activation threshold u* (u_rms1; 0 for models without
+/// one), for theory/cooling_reference.hpp.
+struct CoolingTheoryInputs {
+  CoolingTheory theory;
+  double restitution, threshold;
+};
+CoolingTheoryInputs cooling_theory_of(const Config& cfg);
 Boundaries boundaries_from(const Config& cfg, const SystemGeometry& g);
 /// A fresh realization: lattice start with the given seed, at engine time 0.
 std::unique_ptr<Simulation> make_simulation(const Config& cfg, std::uint64_t seed);

@@ -109,28 +109,6 @@ TEST(CoolingHelpers, DepartureTimeIsInterpolatedAndNullWhenNone) {
       std::isnan(cooling::interpolate({0, 1}, {0, 1}, std::numeric_limits<double>::quiet_NaN())));
 }
 
-TEST(CoolingHelpers, ReferenceIsHaffOrTheActivatedOde) {
-  Config cfg = cooling_config(100, 0.1, 0.9, 10, 1);
-  const std::vector<double> t{0, 1, 5, 10};
-  std::string name;
-  auto ref = cooling::reference_temperature(cfg, t, &name);
-  EXPECT_EQ(name, "haff");
-  for (std::size_t k = 0; k < t.size(); ++k)
-    EXPECT_DOUBLE_EQ(ref[k], theory::haff_temperature_ratio(0.9, t[k]));
-  // Activated with a threshold far below u_rms: every collision is inelastic, so the ODE gives
-  // Haff's law without the a2 correction, 1/(1 + (1 - eps^2) t / 4)^2.
-  cfg.set("collision.model=activated");
-  cfg.set_value("collision.threshold", 1e-6);
-  ref = cooling::reference_temperature(cfg, t, &name);
-  EXPECT_EQ(name, "activated_homogeneous");
-  for (std::size_t k = 0; k < t.size(); ++k)
-    EXPECT_NEAR(ref[k], 1 / std::pow(1 + 0.19 * t[k] / 4, 2), 1e-9);
-  // A threshold far above u_rms: no cooling at all.
-  cfg.set_value("collision.threshold", 50.0);
-  ref = cooling::reference_temperature(cfg, t);
-  EXPECT_NEAR(ref.back(), 1.0, 1e-12);
-}
-
 // ------------------------------------------------------------------ the scenario
 
 TEST_F(CoolingTest, RequiresAPeriodicBox) {
