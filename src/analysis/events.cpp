@@ -6,6 +6,7 @@
 
 #include "analysis/far_wall.hpp"
 #include "analysis/statistics.hpp"
+#include "stats/line_fit.hpp"
 #include "theory/eos.hpp"
 
 namespace hardshock::analysis {
@@ -100,27 +101,9 @@ double pullback_threshold(const std::vector<double>& d, const std::vector<double
 // ------------------------------------------------------------------ stall
 
 Slope slope_of(std::span<const double> t, std::span<const double> y, std::size_t a, std::size_t b) {
-  double n = 0, st = 0, sy = 0, stt = 0, sty = 0;
-  b = std::min({b, t.size(), y.size()});
-  for (std::size_t k = a; k < b; ++k) {
-    if (!std::isfinite(y[k])) continue;
-    n += 1;
-    st += t[k];
-    sy += y[k];
-    stt += t[k] * t[k];
-    sty += t[k] * y[k];
-  }
-  Slope x;
-  if (n < 4) return x;
-  const double den = n * stt - st * st;
-  x.v = (n * sty - st * sy) / den;
-  const double icpt = (sy - x.v * st) / n;
-  double rss = 0;
-  for (std::size_t k = a; k < b; ++k)
-    if (std::isfinite(y[k])) rss += std::pow(y[k] - icpt - x.v * t[k], 2);
-  x.se = std::sqrt(rss / (n - 2) * n / den);
-  x.n = static_cast<std::size_t>(n);
-  return x;
+  const stats::LineFit f = stats::fit_line(t, y, a, std::min({b, t.size(), y.size()}));
+  if (f.n < 4) return Slope{};
+  return Slope{.v = f.slope, .se = f.slope_se, .n = f.n};
 }
 
 FrontSpeeds front_speeds(std::span<const double> t, std::span<const double> d,

@@ -13,6 +13,7 @@
 #include "physics/collision_models.hpp"
 #include "scenario/shock.hpp"
 #include "scenario/shock_ensemble.hpp"
+#include "stats/line_fit.hpp"
 #include "theory/eos.hpp"
 #include "theory/shock.hpp"
 #include "theory/units.hpp"
@@ -239,10 +240,9 @@ nlohmann::json summarize(const PistonSetup& s, const PistonResult& r) {
   for (std::size_t k = 0; k < samples; ++k) lab[k] = r.front[k] + up * r.time[k];
   bool reached = false;
   const std::size_t from = fit_window(lab, s.lx, reached);
-  double d = kNaN, de = kNaN;
-  fit_line(r.time, lab, from, d, de);
-  j["shock_speed"] = d;
-  j["shock_speed_stderr"] = de;
+  const stats::LineFit fit = stats::fit_line(r.time, lab, from, r.time.size());
+  j["shock_speed"] = fit.slope;
+  j["shock_speed_stderr"] = fit.slope_se;
   j["front_reached_far_wall"] = reached;
   const std::size_t last = samples - 1;
   const auto at = [&](const StripTable& t, std::size_t f, std::size_t q) {
@@ -294,18 +294,10 @@ void write_fields(const PistonSetup& s, const PistonResult& r, const std::string
     f.set_attr("model", s.model == Model::kEuler ? "euler" : "navier-stokes");
     f.set_attr("realizations", static_cast<std::int64_t>(1));
     f.set_attr("cells", static_cast<std::int64_t>(r.cells));
-    std::vector<double> xs(S);
-    for (std::size_t q = 0; q < S; ++q) xs[q] = (static_cast<double>(q) + 0.5) * s.strip_width;
     const std::vector<double> nan(samples * S, kNaN);
     const io::h5::DatasetOptions z{false, 4, {}};
     auto write_frame = [&](const std::string& grp, const StripTable& t, const char* xdesc) {
-      auto tds = f.create_dataset<double>(grp + "/time", {samples}, r.time);
-      tds.set_attr("units", "tau1");
-      tds.make_scale("time");
-      auto xds = f.create_dataset<double>(grp + "/x", {S}, xs);
-      xds.set_attr("units", "lambda1");
-      xds.set_attr("description", xdesc);
-      xds.make_scale("x");
+      const auto [tds, xds] = write_strip_axes(f, grp, r.time, s.strip_width, S, xdesc);
       for (std::size_t fi = 0; fi < 10; ++fi)
         for (int e = 0; e < 2; ++e) {
           const std::string name = grp + "/" + kStripFieldNames[fi] + (e ? "_stderr" : "");

@@ -21,6 +21,22 @@ const std::vector<std::string> kStripFieldUnits = {
     "collisions per strip per sampling interval",
     "u_rms1^2 (unit mass) per strip per sampling interval"};
 
+StripAxes write_strip_axes(io::h5::Group& file, const std::string& group,
+                           const std::vector<double>& time, double width, std::size_t strips,
+                           const char* x_description) {
+  std::vector<double> xs(strips);
+  for (std::size_t q = 0; q < strips; ++q) xs[q] = (static_cast<double>(q) + 0.5) * width;
+  // In this order (the file's layout, bit for bit): time and its attributes, then x.
+  auto t = file.create_dataset<double>(group + "/time", {time.size()}, time);
+  t.set_attr("units", "tau1");
+  t.make_scale("time");
+  auto x = file.create_dataset<double>(group + "/x", {strips}, xs);
+  x.set_attr("units", "lambda1");
+  x.set_attr("description", x_description);
+  x.make_scale("x");
+  return {.time = std::move(t), .x = std::move(x)};
+}
+
 const std::vector<std::string> kStripFieldNames = {
     "count",    // disks per strip
     "density",  // rho / rho1

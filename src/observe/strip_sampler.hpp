@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "engine/simulation.hpp"
+#include "io/hdf5.hpp"
 #include "observe/exact_moments.hpp"
 #include "observe/exact_sum.hpp"
 
@@ -78,6 +79,17 @@ class StripSampler : public SystemEvent, public CollisionObserver {
 extern const std::vector<std::string> kStripFieldNames;
 /// The `units` attribute of each strip field in fields.h5, in kStripFieldNames order.
 extern const std::vector<std::string> kStripFieldUnits;
+
+/// The two dimension scales of a strip-field group of fields.h5 (the MD's and `hardshock
+/// hydro`'s): GROUP/time (the sample times `time`, tau1) and GROUP/x (the strip centres
+/// (q + 1/2) width, q < strips, lambda1, with `x_description`); the [time][x] fields attach to
+/// them.
+struct StripAxes {
+  io::h5::Dataset time, x;
+};
+StripAxes write_strip_axes(io::h5::Group& file, const std::string& group,
+                           const std::vector<double>& time, double width, std::size_t strips,
+                           const char* x_description);
 
 /// Ensemble accumulator of fields: sums of f and f^2 and the number of realizations in which
 /// f was defined (T needs at least two disks in a strip), per field, sample and strip.

@@ -20,6 +20,7 @@
 #include "scenario/driver.hpp"
 #include "scenario/phases.hpp"
 #include "scenario/shock_ensemble.hpp"
+#include "stats/line_fit.hpp"
 #include "theory/shock.hpp"
 
 namespace hardshock {
@@ -350,11 +351,9 @@ void Shock::add_end_state(Realization& r, std::size_t taken) const {
   // Late shock speed of this realization (lab frame: distance from piston + piston path).
   std::vector<double> lab(samples_);
   for (std::size_t s = 0; s < samples_; ++s) lab[s] = r.front[s] + up_ * r.strips.time[s];
-  double d, de;
   bool reached = false;
   const std::size_t from = fit_window(lab, g_.lx, reached);
-  fit_line(r.strips.time, lab, from, d, de);
-  sc["shock_speed"] = d;
+  sc["shock_speed"] = stats::fit_line(r.strips.time, lab, from, r.strips.time.size()).slope;
   sc["front_reached_far_wall"] = reached ? 1.0 : 0.0;
   // End state next to the piston and on the plateau between piston and shock (final sample).
   std::vector<double> rho, T;

@@ -14,6 +14,7 @@
 #include "scenario/ensemble.hpp"
 #include "scenario/setup.hpp"
 #include "scenario/summary_stats.hpp"
+#include "stats/line_fit.hpp"
 #include "stats/mean_stderr.hpp"
 
 namespace hardshock {
@@ -119,29 +120,6 @@ std::size_t fit_window(std::vector<double>& lab, double lx, bool& reached) {
   reached = w.reached;
   for (std::size_t k = w.end; k < lab.size(); ++k) lab[k] = kNaN;
   return 2 * w.end / 3;
-}
-
-/// Least-squares slope of y(t) over the points with finite y; stderr of the slope too.
-void fit_line(const std::vector<double>& t, const std::vector<double>& y, std::size_t from,
-              double& slope, double& slope_err) {
-  double n = 0, st = 0, sy = 0, stt = 0, sty = 0;
-  for (std::size_t k = from; k < t.size(); ++k) {
-    if (!std::isfinite(y[k])) continue;
-    n += 1;
-    st += t[k];
-    sy += y[k];
-    stt += t[k] * t[k];
-    sty += t[k] * y[k];
-  }
-  slope = slope_err = kNaN;
-  if (n < 3) return;
-  const double den = n * stt - st * st;
-  slope = (n * sty - st * sy) / den;
-  const double icpt = (sy - slope * st) / n;
-  double rss = 0;
-  for (std::size_t k = from; k < t.size(); ++k)
-    if (std::isfinite(y[k])) rss += std::pow(y[k] - icpt - slope * t[k], 2);
-  slope_err = std::sqrt(rss / (n - 2) * n / den);
 }
 
 ShockSetup ShockSetup::from(const Config& cfg) {
@@ -289,16 +267,8 @@ nlohmann::json write_shock_outputs(const Config& cfg, const ShockEnsemble& e, io
       io::set_provenance_attrs(f, cfg.to_toml(false));
       f.set_attr("description", "hardshock ensemble strip fields; arrays are [time][x]");
       f.set_attr("realizations", static_cast<std::int64_t>(R));
-      std::vector<double> xs(S);
-      for (std::size_t s = 0; s < S; ++s) xs[s] = (static_cast<double>(s) + 0.5) * w;
       auto write_frame = [&](const std::string& grp, const StripFields& fields, const char* xdesc) {
-        auto tds = f.create_dataset<double>(grp + "/time", {samples}, times);
-        tds.set_attr("units", "tau1");
-        tds.make_scale("time");
-        auto xds = f.create_dataset<double>(grp + "/x", {S}, xs);
-        xds.set_attr("units", "lambda1");
-        xds.set_attr("description", xdesc);
-        xds.make_scale("x");
+        const auto [tds, xds] = write_strip_axes(f, grp, times, w, S, xdesc);
         const auto& units = kStripFieldUnits;
         for (std::size_t fi = 0; fi < kStripFieldNames.size(); ++fi) {
           for (int e = 0; e < 2; ++e) {
@@ -432,26 +402,17 @@ nlohmann::json write_shock_outputs(const Config& cfg, const ShockEnsemble& e, io
   std::vector<double> m, se, lab(samples);
   stats(fronts, m, se);
   for (std::size_t k = 0; k < samples; ++k) lab[k] = m[k] + up * times[k];
-  double d, de;
   bool reached = false;
   const std::size_t from = fit_window(lab, g.lx, reached);
-  fit_line(times, lab, from, d, de);
+  const stats::LineFit fit = stats::fit_line(times, lab, from, times.size());
+  const double d = fit.slope, de = fit.slope_se;
   out["front_reached_far_wall"] = reached;
   // D: fit of the ensemble-mean trajectory over the last third. Its error: the spread of the
   // per-realization fits (add_ensemble_stats), or with one realization the regression's.
   out["shock_speed"] = d;
   if (R < 2) out["shock_speed_stderr"] = de;
-  double coll = 0, act = 0, wall = 0, ovl = 0;
-  for (const auto& r : scalars) {
-    coll += r.at("collisions");
-    act += r.at("activated_collisions");
-    wall += r.at("wall_seconds");
-    ovl += r.at("overlap_problems");
-  }
-  out["collisions_total"] = coll;
-  out["wall_seconds_total"] = wall;
-  out["overlap_problems"] = ovl;
-  out["activated_fraction"] = coll > 0 ? act / coll : 0.0;
+  add_totals(out, scalars);
+  out["activated_fraction"] = activated_fraction(scalars);
   nlohmann::json per;
   per["index"] = e.index;
   for (const char* key : {"wall_seconds", "collisions_per_second"}) {

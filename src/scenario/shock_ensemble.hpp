@@ -78,12 +78,10 @@ std::vector<std::unique_ptr<Observable>> make_shock_observables(const Config& cf
                                                                 const ShockSetup& s,
                                                                 std::int64_t realization);
 
-/// The samples a shock speed is fitted over: the last third of those before the front comes
-/// within 2 lambda1 of the far wall (lab-frame positions in `lab`, later ones set to NaN).
+/// The samples a shock speed is fitted over (by stats::fit_line, stats/line_fit.hpp): the last
+/// third of those before the front comes within 2 lambda1 of the far wall (lab-frame positions in
+/// `lab`, later ones set to NaN).
 std::size_t fit_window(std::vector<double>& lab, double lx, bool& reached);
-/// Least-squares slope of y(t) over the samples from `from` with finite y, and its stderr.
-void fit_line(const std::vector<double>& t, const std::vector<double>& y, std::size_t from,
-              double& slope, double& slope_err);
 
 class ShockEnsemble {
  public:

@@ -13,6 +13,7 @@
 #include "io/config.hpp"
 #include "io/hdf5.hpp"
 #include "scenario/shock_ensemble.hpp"
+#include "stats/line_fit.hpp"
 #include "theory/shock.hpp"
 
 namespace hardshock {
@@ -165,7 +166,6 @@ TEST(ShockSpeedFit, WindowIsTheLastThirdOfTheSamplesTakenBeforeTheFarWall) {
   EXPECT_FALSE(reached);
   std::vector<double> t(30);
   for (int k = 0; k < 30; ++k) t[k] = 0.5 * k;
-  double d = 0, de = 0;
-  hardshock::fit_line(t, halted, 8, d, de);
-  EXPECT_NEAR(d, 10.0, 1e-12);  // exact on a straight line
+  EXPECT_NEAR(hardshock::stats::fit_line(t, halted, 8, t.size()).slope, 10.0,
+              1e-12);  // exact on a straight line
 }
