@@ -12,6 +12,9 @@
 //    result does not depend on the order, the thread count, the rank or the job-array split.
 //  - It owns its name, its config keys (under "observe.<name>." in the schema), its HDF5
 //    group "/<name>" and its summary keys (prefixed "<name>_").
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -40,6 +43,12 @@ struct ObservableSetup {
   /// order when ensembles merge), or -1 for an ensemble that only receives merges.
   std::int64_t realization = -1;
 };
+
+/// Strips of width `width` tiling [0, lx) (lambda1; the last one may be partial), at least one:
+/// max(1, ceil(lx / width - 1e-9)).
+inline std::size_t strip_count(double lx, double width) {
+  return std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(lx / width - 1e-9)));
+}
 
 /// Per-realization scalars: the driver reports their ensemble mean and `_stderr`.
 using ObservableScalars = std::map<std::string, double>;
@@ -72,6 +81,22 @@ class Observable {
   virtual void read(const io::h5::Group& group) = 0;
   /// Ensemble summary keys ("<name>_..."), written beside the per-realization means.
   virtual void summarize(nlohmann::json& /*summary*/) const {}
+};
+
+/// What every observable type does alike, written once (CRTP): name() is `Derived::kName`,
+/// save() writes the type's one checkpoint visitor `serialize(Ar&)` (io/archive.hpp; load()
+/// reads it back with the type's own checks of the saved shape), and merge() hands the other
+/// observable, of the same type, to `Derived::merge_same`. `Base` is Observable or one of its
+/// refinements (SampledObservable).
+template <class Derived, class Base = Observable>
+class ObservableOf : public Base {
+ public:
+  using Base::Base;
+  std::string name() const final { return Derived::kName; }
+  void save(io::OutArchive& ar) const final { ar(static_cast<const Derived&>(*this)); }
+  void merge(const Observable& other) final {
+    static_cast<Derived&>(*this).merge_same(dynamic_cast<const Derived&>(other));
+  }
 };
 
 /// Checkpoint visitor for the observables of one realization (io/archive.hpp): each one's

@@ -71,7 +71,7 @@ double contact_extrapolation(const std::vector<double>& r, const std::vector<dou
 }
 
 PairCorrelation::PairCorrelation(const PairCorrelationParams& p)
-    : SampledObservable(p.t_first, p.interval),
+    : ObservableOf(p.t_first, p.interval),
       p_(p),
       counts_(p.bins, 0),
       sum_g_(p.bins),
@@ -310,10 +310,6 @@ void PairCorrelation::scalars(ObservableScalars& out) const {
   out["pair_correlation_contact"] = contact();
 }
 
-void PairCorrelation::save(io::OutArchive& ar) const {
-  ar(*this);
-}
-
 void PairCorrelation::load(io::InArchive& ar) {
   ar(*this);
   if (counts_.size() != p_.bins || sum_g_.size() != p_.bins || sum_g2_.size() != p_.bins)
@@ -327,8 +323,7 @@ void PairCorrelation::check_same(const PairCorrelation& o) const {
     throw std::logic_error("pair_correlation: merge of another configuration");
 }
 
-void PairCorrelation::merge(const Observable& other) {
-  const auto& o = dynamic_cast<const PairCorrelation&>(other);
+void PairCorrelation::merge_same(const PairCorrelation& o) {
   check_same(o);
   for (std::size_t b = 0; b < p_.bins; ++b) {
     counts_[b] += o.counts_[b];

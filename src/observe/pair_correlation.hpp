@@ -45,8 +45,9 @@ struct PairCorrelationParams {
 double contact_extrapolation(const std::vector<double>& r, const std::vector<double>& g,
                              double sigma, std::size_t bins);
 
-class PairCorrelation final : public SampledObservable {
+class PairCorrelation final : public ObservableOf<PairCorrelation, SampledObservable> {
  public:
+  static constexpr const char* kName = "pair_correlation";
   static constexpr std::size_t kContactBins = 5;  ///< bins of the contact-value fit
 
   explicit PairCorrelation(const PairCorrelationParams& p);
@@ -55,11 +56,9 @@ class PairCorrelation final : public SampledObservable {
   static std::unique_ptr<Observable> make(const Config& cfg, const ObservableSetup& setup);
 
   // ---- Observable
-  std::string name() const override { return "pair_correlation"; }
   void scalars(ObservableScalars& out) const override;
-  void save(io::OutArchive& ar) const override;
   void load(io::InArchive& ar) override;
-  void merge(const Observable& other) override;
+  void merge_same(const PairCorrelation& o);
   void write(io::h5::Group& group) const override;
   void read(const io::h5::Group& group) override;
   void summarize(nlohmann::json& summary) const override;

@@ -13,30 +13,30 @@ namespace hardshock {
 const std::vector<ObservableInfo>& observable_registry() {
   // One line per observable; the order is the order of the outputs.
   static const std::vector<ObservableInfo> table = {
-      {.name = "pair_correlation",
+      {.name = PairCorrelation::kName,
        .help = "radial distribution function g(r) from contact, and its contact value",
        .scenarios = {"equilibrium", "cooling"},
        .allowed = {"equilibrium", "cooling"},
        .make = PairCorrelation::make},
-      {.name = "velocity_distribution",
+      {.name = VelocityDistribution::kName,
        .help = "distribution of c_x and of the speed in thermal-speed units, against "
                "Maxwell-Boltzmann, and the Sonine coefficient a2",
        .scenarios = {"equilibrium", "cooling"},
        .allowed = {"equilibrium", "cooling"},
        .make = VelocityDistribution::make},
-      {.name = "vorticity",
+      {.name = Vorticity::kName,
        .help = "vorticity and baroclinic production on a piston-frame grid, enstrophy of the "
                "relaxation zone (observe/vorticity.hpp)",
        .scenarios = {},
        .allowed = {"shock"},
        .make = make_vorticity},
-      {.name = "virial_pressure",
+      {.name = VirialPressure::kName,
        .help = "pressure in strips from the collisional virial, beside the Helfand and "
                "Kolafa-Rottner EOS pressures of the strip (observe/virial_pressure.hpp)",
        .scenarios = {},
        .allowed = {"shock", "equilibrium"},
        .make = make_virial_pressure},
-      {.name = "upstream_noise",
+      {.name = UpstreamNoise::kName,
        .help = "transverse density spectra of the gas upstream (at the start and just ahead of "
                "the front) and of the relaxation zone, per realization "
                "(observe/upstream_noise.hpp)",

@@ -4,7 +4,10 @@
 // finish() written once. The engine runs a system event only strictly before the end of
 // run_until, so finish() takes the sample due at the end time itself, then closes the
 // realization. A derived observable implements sample() and end_realization() and saves
-// `schedule_` with its state.
+// `schedule_` with its state. FrameSchedule: the same times for observables taking a fixed
+// number of frames.
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -22,6 +25,32 @@ struct SampleSchedule {
   template <class Ar>
   void serialize(Ar& ar) {
     ar(next);
+  }
+};
+
+/// A fixed number of frames at t_start + k interval, k = 0 .. count - 1, over a measurement of
+/// `duration` (tau1): count = floor(duration / interval + 1e-9) + 1, the last one at the end up
+/// to round-off (the frame observables virial_pressure, vorticity, upstream_noise). The frame
+/// counter (`next`, frames taken) is the observable's own state.
+struct FrameSchedule {
+  double t_start = 0, interval = 0;
+  std::size_t count = 0;
+
+  static FrameSchedule over(double t_start, double duration, double interval) {
+    return {.t_start = t_start,
+            .interval = interval,
+            .count = static_cast<std::size_t>(std::floor(duration / interval + 1e-9)) + 1};
+  }
+  /// The system event's next time with frames [0, next) taken: that of frame `next`, or
+  /// Simulation::kNever after the last one and whenever `taking` is false.
+  double next_time(bool taking, std::size_t next) const {
+    return taking && next < count ? t_start + static_cast<double>(next) * interval
+                                  : Simulation::kNever;
+  }
+  /// Whether frame `next` is due by time t, up to round-off (at the end of the measurement: the
+  /// engine runs a system event only strictly before the end, so finish() takes that frame).
+  bool due_by(bool taking, std::size_t next, double t) const {
+    return taking && next < count && next_time(taking, next) <= t + 1e-9 * interval;
   }
 };
 

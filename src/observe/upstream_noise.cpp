@@ -71,20 +71,17 @@ RegionSpectrum region_spectrum(const std::vector<double>& counts, std::size_t ny
 
 UpstreamNoise::UpstreamNoise(const ObservableSetup& setup, const Options& o)
     : opt_(o),
-      t_start_(setup.t_start),
+      schedule_(FrameSchedule::over(setup.t_start, setup.duration, o.interval)),
       duration_(setup.duration),
       lx_(setup.lx),
       ly_(setup.ly),
       realization_(setup.realization) {
   ny_ = std::max<std::size_t>(2, static_cast<std::size_t>(std::floor(setup.ly / o.cell)));
-  strips_ =
-      std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(setup.lx / o.strip - 1e-9)));
-  frames_ = static_cast<std::size_t>(std::floor(setup.duration / o.interval + 1e-9)) + 1;
+  strips_ = strip_count(setup.lx, o.strip);
 }
 
 double UpstreamNoise::next_time() const {
-  return pending_ && next_ < frames_ ? t_start_ + static_cast<double>(next_) * opt_.interval
-                                     : Simulation::kNever;
+  return schedule_.next_time(pending_, next_);
 }
 
 void UpstreamNoise::take(const std::vector<Disk>& disks, double xp, double t) {
@@ -106,7 +103,7 @@ void UpstreamNoise::take(const std::vector<Disk>& disks, double xp, double t) {
     mine_.initial = region_spectrum(counts, ny_, 0, strips_, min_count).structure;
     return;
   }
-  if (t - t_start_ < 2.0 / 3.0 * duration_ - 1e-9) return;  // the late third only
+  if (t - schedule_.t_start < 2.0 / 3.0 * duration_ - 1e-9) return;  // the late third only
   std::vector<double> u(strips_, kNaN);
   for (std::size_t s = 0; s < strips_; ++s)
     if (per_strip[s] > 0) u[s] = sum_vx[s] / per_strip[s];
@@ -133,7 +130,7 @@ void UpstreamNoise::execute(Simulation& sim) {
 }
 
 void UpstreamNoise::finish(const Simulation& sim) {
-  if (pending_ && next_ < frames_ && next_time() <= sim.time() + 1e-9 * opt_.interval) {
+  if (schedule_.due_by(pending_, next_, sim.time())) {
     take(sim.disks(), sim.piston_position(), sim.time());
     ++next_;
   }
@@ -178,21 +175,17 @@ void UpstreamNoise::scalars(ObservableScalars& out) const {
 }
 
 template <class Ar>
-void UpstreamNoise::state(Ar& ar) {
+void UpstreamNoise::serialize(Ar& ar) {
   ar(realization_, pending_, next_, mine_, index_, all_);
 }
-
-void UpstreamNoise::save(io::OutArchive& ar) const {
-  auto copy = *this;
-  copy.state(ar);
-}
+template void UpstreamNoise::serialize(io::OutArchive&);
+template void UpstreamNoise::serialize(io::InArchive&);
 
 void UpstreamNoise::load(io::InArchive& ar) {
-  state(ar);
+  ar(*this);
 }
 
-void UpstreamNoise::merge(const Observable& other) {
-  const auto& o = dynamic_cast<const UpstreamNoise&>(other);
+void UpstreamNoise::merge_same(const UpstreamNoise& o) {
   if (o.ny_ != ny_) throw std::runtime_error("upstream_noise: merging spectra of different modes");
   UpstreamNoise src = o;
   src.close();  // a realization whose finish() ran holds its spectra in all_ already

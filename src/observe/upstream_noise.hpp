@@ -26,6 +26,7 @@
 #include "io/config.hpp"
 #include "observe/exact_moments.hpp"
 #include "observe/observable.hpp"
+#include "observe/sampled_observable.hpp"
 
 namespace hardshock {
 
@@ -41,8 +42,9 @@ struct RegionSpectrum {
 RegionSpectrum region_spectrum(const std::vector<double>& counts, std::size_t ny,
                                std::size_t strip_begin, std::size_t strip_end, double min_count);
 
-class UpstreamNoise : public Observable, public SystemEvent {
+class UpstreamNoise : public ObservableOf<UpstreamNoise>, public SystemEvent {
  public:
+  static constexpr const char* kName = "upstream_noise";
   struct Options {
     double strip;         ///< strip width (lambda1)
     double cell;          ///< sampling.grid_cell (lambda1): ny = max(2, floor(Ly / cell))
@@ -53,15 +55,13 @@ class UpstreamNoise : public Observable, public SystemEvent {
   };
   UpstreamNoise(const ObservableSetup& setup, const Options& o);
 
-  std::string name() const override { return "upstream_noise"; }
   SystemEvent* system_event() override { return this; }
   double next_time() const override;
   void execute(Simulation& sim) override;
   void finish(const Simulation& sim) override;
   void scalars(ObservableScalars& out) const override;
-  void save(io::OutArchive& ar) const override;
   void load(io::InArchive& ar) override;
-  void merge(const Observable& other) override;
+  void merge_same(const UpstreamNoise& o);
   void write(io::h5::Group& group) const override;
   void read(const io::h5::Group& group) override;
   void summarize(nlohmann::json& summary) const override;
@@ -79,15 +79,16 @@ class UpstreamNoise : public Observable, public SystemEvent {
   const Spectra& mine() const { return mine_; }
   /// Builds the spectra of a configuration at time t (tests): x_piston the piston face.
   void take(const std::vector<Disk>& disks, double x_piston, double t);
+  template <class Ar>
+  void serialize(Ar& ar);  // the whole state (io/archive.hpp)
 
  private:
   void close();  // the per-frame means of this realization
-  template <class Ar>
-  void state(Ar& ar);
 
   Options opt_;
-  double t_start_ = 0, duration_ = 0, lx_ = 0, ly_ = 0;
-  std::size_t ny_ = 2, strips_ = 1, frames_ = 0;
+  FrameSchedule schedule_;
+  double duration_ = 0, lx_ = 0, ly_ = 0;
+  std::size_t ny_ = 2, strips_ = 1;
   // This realization.
   std::int64_t realization_ = -1;
   bool pending_ = true;

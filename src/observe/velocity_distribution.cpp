@@ -40,7 +40,7 @@ void merge_into(std::vector<ExactSum>& a, const std::vector<ExactSum>& b) {
 }  // namespace
 
 VelocityDistribution::VelocityDistribution(const VelocityDistributionParams& p)
-    : SampledObservable(p.t_first, p.interval), p_(p) {
+    : ObservableOf(p.t_first, p.interval), p_(p) {
   const auto bins =
       static_cast<std::size_t>(std::max<long long>(1, std::llround(p_.c_max / p_.bin_width)));
   p_.bin_width = p_.c_max / static_cast<double>(bins);  // whole bins over [0, c_max)
@@ -156,10 +156,6 @@ void VelocityDistribution::scalars(ObservableScalars& out) const {
   out["velocity_distribution_a2"] = a2();
 }
 
-void VelocityDistribution::save(io::OutArchive& ar) const {
-  ar(*this);
-}
-
 void VelocityDistribution::load(io::InArchive& ar) {
   const std::size_t bx = counts_x_.size(), bc = counts_c_.size();
   ar(*this);
@@ -173,8 +169,7 @@ void VelocityDistribution::check_same(const VelocityDistribution& o) const {
     throw std::logic_error("velocity_distribution: merge of another configuration");
 }
 
-void VelocityDistribution::merge(const Observable& other) {
-  const auto& o = dynamic_cast<const VelocityDistribution&>(other);
+void VelocityDistribution::merge_same(const VelocityDistribution& o) {
   check_same(o);
   for (std::size_t b = 0; b < counts_x_.size(); ++b) counts_x_[b] += o.counts_x_[b];
   for (std::size_t b = 0; b < counts_c_.size(); ++b) counts_c_[b] += o.counts_c_[b];

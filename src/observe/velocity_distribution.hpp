@@ -33,17 +33,16 @@ struct VelocityDistributionParams {
   double interval = 0;   ///< between samples (tau1)
 };
 
-class VelocityDistribution final : public SampledObservable {
+class VelocityDistribution final : public ObservableOf<VelocityDistribution, SampledObservable> {
  public:
+  static constexpr const char* kName = "velocity_distribution";
   explicit VelocityDistribution(const VelocityDistributionParams& p);
   static std::unique_ptr<Observable> make(const Config& cfg, const ObservableSetup& setup);
 
   // ---- Observable
-  std::string name() const override { return "velocity_distribution"; }
   void scalars(ObservableScalars& out) const override;
-  void save(io::OutArchive& ar) const override;
   void load(io::InArchive& ar) override;
-  void merge(const Observable& other) override;
+  void merge_same(const VelocityDistribution& o);
   void write(io::h5::Group& group) const override;
   void read(const io::h5::Group& group) override;
   void summarize(nlohmann::json& summary) const override;

@@ -101,18 +101,16 @@ const std::vector<std::string>& VirialPressure::field_names() {
 
 VirialPressure::VirialPressure(const ObservableSetup& setup, const Options& o)
     : opt_(o),
-      t_start_(setup.t_start),
+      schedule_(FrameSchedule::over(setup.t_start, setup.duration, o.interval)),
       lx_(setup.lx),
       diameter_(setup.diameter),
       periodic_x_(setup.periodic_x),
       realization_(setup.realization) {
   strips_.width = o.strip;
   strips_.ly = setup.ly;
-  strips_.strips =
-      std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(setup.lx / o.strip - 1e-9)));
+  strips_.strips = strip_count(setup.lx, o.strip);
   strips_.number_density = setup.number_density;
   strips_.packing_fraction = setup.packing_fraction;
-  frames_ = static_cast<std::size_t>(std::floor(setup.duration / o.interval + 1e-9)) + 1;
   // Every instance samples when a simulation runs it (equilibrium builds its per-realization
   // observables with realization -1); one that never ran holds no frame and adds nothing.
   pending_ = true;
@@ -120,8 +118,7 @@ VirialPressure::VirialPressure(const ObservableSetup& setup, const Options& o)
 }
 
 double VirialPressure::next_time() const {
-  return pending_ && next_ < frames_ ? t_start_ + static_cast<double>(next_) * opt_.interval
-                                     : Simulation::kNever;
+  return schedule_.next_time(pending_, next_);
 }
 
 void VirialPressure::take(const Simulation& sim) {
@@ -154,11 +151,11 @@ void VirialPressure::execute(Simulation& sim) {
 void VirialPressure::finish(const Simulation& sim) {
   // The engine runs a system event only strictly before the end: the frame due at the end
   // time itself is taken here.
-  if (pending_ && next_ < frames_ && next_time() <= sim.time() + 1e-9 * opt_.interval) take(sim);
+  if (schedule_.due_by(pending_, next_, sim.time())) take(sim);
 }
 
 void VirialPressure::on_pair(const PairImpact& impact) {
-  if (!pending_ || next_ == 0 || next_ >= frames_) return;  // outside the frames' windows
+  if (!pending_ || next_ == 0 || next_ >= schedule_.count) return;  // outside the frames' windows
   double x = impact.x;
   if (opt_.piston_frame) {
     x -= anchor_piston_ + opt_.piston_speed * (impact.time - anchor_time_);
@@ -230,14 +227,14 @@ void VirialPressure::scalars(ObservableScalars& out) const {
 
 void VirialPressure::allocate() {
   if (!sums_.empty()) return;
-  sums_.assign(kFields, ExactMoments(frames_ * strips_.strips));
+  sums_.assign(kFields, ExactMoments(schedule_.count * strips_.strips));
 }
 
 void VirialPressure::add_record(const VirialPressure& src) {
   allocate();
   if (src.taken_.empty()) return;  // an instance that never sampled
   const std::size_t n = strips_.strips;
-  for (std::size_t k = 0; k < src.taken_.size() && k < frames_; ++k) {
+  for (std::size_t k = 0; k < src.taken_.size() && k < schedule_.count; ++k) {
     const VirialProfile p = src.profile(k);
     for (int f = 0; f < kFields; ++f) {
       const std::vector<double>& v = field_of(p, f);
@@ -255,9 +252,8 @@ void VirialPressure::absorb() {
   taken_.shrink_to_fit();
 }
 
-void VirialPressure::merge(const Observable& other) {
-  const auto& o = dynamic_cast<const VirialPressure&>(other);
-  if (o.strips_.strips != strips_.strips || o.frames_ != frames_)
+void VirialPressure::merge_same(const VirialPressure& o) {
+  if (o.strips_.strips != strips_.strips || o.schedule_.count != schedule_.count)
     throw std::runtime_error("virial_pressure: merging profiles of different shapes");
   absorb();
   allocate();
@@ -268,18 +264,15 @@ void VirialPressure::merge(const Observable& other) {
 }
 
 template <class Ar>
-void VirialPressure::state(Ar& ar) {
+void VirialPressure::serialize(Ar& ar) {
   ar(realization_, pending_, next_, anchor_time_, anchor_piston_, window_, taken_, realizations_,
      sums_);
 }
-
-void VirialPressure::save(io::OutArchive& ar) const {
-  auto copy = *this;  // state() serves both directions
-  copy.state(ar);
-}
+template void VirialPressure::serialize(io::OutArchive&);
+template void VirialPressure::serialize(io::InArchive&);
 
 void VirialPressure::load(io::InArchive& ar) {
-  state(ar);
+  ar(*this);
   for (const auto& s : taken_)
     if (s.count.size() != strips_.strips)
       throw io::ArchiveError("virial_pressure: saved frame of another strip count");
@@ -290,7 +283,7 @@ void VirialPressure::write(io::h5::Group& group) const {
   total.absorb();
   total.allocate();
   const io::h5::DatasetOptions z{false, 4, {}};
-  const std::size_t F = frames_, S = strips_.strips;
+  const std::size_t F = schedule_.count, S = strips_.strips;
   group.set_attr("description",
                  "pressure measured in strips from the collisional virial (kinetic + "
                  "collisional) beside the EOS pressures of the strip's density and temperature; "
@@ -319,7 +312,7 @@ void VirialPressure::write(io::h5::Group& group) const {
 
 void VirialPressure::read(const io::h5::Group& group) {
   const auto shape = group.open_dataset("pressure").shape();
-  if (shape.size() != 2 || shape[0] != frames_ || shape[1] != strips_.strips)
+  if (shape.size() != 2 || shape[0] != schedule_.count || shape[1] != strips_.strips)
     throw std::runtime_error("virial_pressure: the group's strips differ from the config's");
   pending_ = false;
   taken_.clear();
@@ -327,7 +320,7 @@ void VirialPressure::read(const io::h5::Group& group) {
   for (const std::string& name : kFieldNames) {
     ExactMoments m =
         ExactMoments::from_raw(read_raw_moments(group, "ensemble_state/" + name + "/"));
-    if (m.size() != frames_ * strips_.strips)
+    if (m.size() != schedule_.count * strips_.strips)
       throw std::runtime_error("virial_pressure: ensemble_state of another shape");
     sums_.push_back(std::move(m));
   }
@@ -335,7 +328,7 @@ void VirialPressure::read(const io::h5::Group& group) {
 }
 
 void VirialPressure::summarize(nlohmann::json& summary) const {
-  summary["virial_pressure_frames"] = frames_;
+  summary["virial_pressure_frames"] = schedule_.count;
   summary["virial_pressure_strips"] = strips_.strips;
 }
 

@@ -39,6 +39,7 @@
 #include "io/config.hpp"
 #include "observe/exact_moments.hpp"
 #include "observe/observable.hpp"
+#include "observe/sampled_observable.hpp"
 
 namespace hardshock {
 
@@ -71,8 +72,11 @@ struct VirialStrips {
 /// The profile of a frame; `window` is the time (tau1) its virial sums cover (0: none).
 VirialProfile virial_profile(const VirialStrips& g, const VirialFrameSums& s, double window);
 
-class VirialPressure : public Observable, public SystemEvent, public CollisionObserver {
+class VirialPressure : public ObservableOf<VirialPressure>,
+                       public SystemEvent,
+                       public CollisionObserver {
  public:
+  static constexpr const char* kName = "virial_pressure";
   struct Options {
     double strip;         ///< strip width (lambda1)
     double interval;      ///< tau1 between frames
@@ -81,7 +85,6 @@ class VirialPressure : public Observable, public SystemEvent, public CollisionOb
   };
   VirialPressure(const ObservableSetup& setup, const Options& o);
 
-  std::string name() const override { return "virial_pressure"; }
   SystemEvent* system_event() override { return this; }
   CollisionObserver* collision_observer() override { return this; }
   double next_time() const override;
@@ -89,34 +92,33 @@ class VirialPressure : public Observable, public SystemEvent, public CollisionOb
   void on_pair(const PairImpact& impact) override;
   void finish(const Simulation& sim) override;
   void scalars(ObservableScalars& out) const override;
-  void save(io::OutArchive& ar) const override;
   void load(io::InArchive& ar) override;
-  void merge(const Observable& other) override;
+  void merge_same(const VirialPressure& o);
   void write(io::h5::Group& group) const override;
   void read(const io::h5::Group& group) override;
   void summarize(nlohmann::json& summary) const override;
 
   const VirialStrips& strips() const { return strips_; }
-  std::size_t frames() const { return frames_; }
+  std::size_t frames() const { return schedule_.count; }
   /// This realization's frame k (taken frames only), for tests.
   const VirialFrameSums& frame_sums(std::size_t k) const { return taken_.at(k); }
   VirialProfile profile(std::size_t k) const;
   /// Ensemble fields, in the order the group holds them.
   static const std::vector<std::string>& field_names();
+  template <class Ar>
+  void serialize(Ar& ar);  // the whole state (io/archive.hpp)
 
  private:
   void take(const Simulation& sim);
   void absorb();
   void add_record(const VirialPressure& src);
   void allocate();
-  template <class Ar>
-  void state(Ar& ar);
 
   VirialStrips strips_;
   Options opt_;
-  double t_start_ = 0, lx_ = 0, diameter_ = 0;
+  FrameSchedule schedule_;
+  double lx_ = 0, diameter_ = 0;
   bool periodic_x_ = false;
-  std::size_t frames_ = 0;
   // This realization until it is merged.
   std::int64_t realization_ = -1;
   bool pending_ = true;

@@ -181,24 +181,24 @@ const std::vector<std::string>& Vorticity::field_names() {
 }
 
 Vorticity::Vorticity(const ObservableSetup& setup, const Options& o)
-    : opt_(o), t_start_(setup.t_start), realization_(setup.realization) {
+    : opt_(o),
+      schedule_(FrameSchedule::over(setup.t_start, setup.duration, o.interval)),
+      realization_(setup.realization) {
   grid_.ny = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(setup.ly / o.cell)));
   grid_.hy = setup.ly / static_cast<double>(grid_.ny);
   grid_.hx = o.cell;
   const double depth = std::min(o.depth > 0 ? o.depth : setup.lx, setup.lx);
   grid_.nx = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(depth / o.cell - 1e-9)));
   grid_.periodic_y = setup.periodic_y;
-  frames_ = static_cast<std::size_t>(std::floor(setup.duration / o.interval + 1e-9)) + 1;
   pending_ = realization_ >= 0;
   if (pending_)
     for (auto* v :
          {&mine_.front, &mine_.enstrophy, &mine_.enstrophy_noise, &mine_.baroclinic_production})
-      v->assign(frames_, kNaN);
+      v->assign(schedule_.count, kNaN);
 }
 
 double Vorticity::next_time() const {
-  return pending_ && next_ < frames_ ? t_start_ + static_cast<double>(next_) * opt_.interval
-                                     : Simulation::kNever;
+  return schedule_.next_time(pending_, next_);
 }
 
 void Vorticity::execute(Simulation& sim) {
@@ -254,7 +254,7 @@ void Vorticity::scalars(ObservableScalars& out) const {
 
 void Vorticity::allocate() {
   if (!sums_.empty()) return;
-  sums_.assign(kFields, ExactMoments(frames_ * grid_.cells()));
+  sums_.assign(kFields, ExactMoments(schedule_.count * grid_.cells()));
 }
 
 void Vorticity::check_new(std::int64_t index) const {
@@ -271,7 +271,7 @@ void Vorticity::add_series(std::int64_t index, const Series& s) {
 void Vorticity::add_record(const Vorticity& src) {
   allocate();
   const std::size_t cells = grid_.cells();
-  for (std::size_t k = 0; k < src.taken_.size() && k < frames_; ++k) {
+  for (std::size_t k = 0; k < src.taken_.size() && k < schedule_.count; ++k) {
     const VorticityFrame f = src.frame(k);
     for (int field = 0; field < kFields; ++field)
       for (std::size_t c = 0; c < cells; ++c)
@@ -289,9 +289,8 @@ void Vorticity::absorb() {
   taken_.shrink_to_fit();
 }
 
-void Vorticity::merge(const Observable& other) {
-  const auto& o = dynamic_cast<const Vorticity&>(other);
-  if (o.grid_.nx != grid_.nx || o.grid_.ny != grid_.ny || o.frames_ != frames_)
+void Vorticity::merge_same(const Vorticity& o) {
+  if (o.grid_.nx != grid_.nx || o.grid_.ny != grid_.ny || o.schedule_.count != schedule_.count)
     throw std::runtime_error("vorticity: merging grids of different shapes");
   absorb();
   if (o.pending_) check_new(o.realization_);
@@ -305,16 +304,14 @@ void Vorticity::merge(const Observable& other) {
 }
 
 template <class Ar>
-void Vorticity::state(Ar& ar) {
+void Vorticity::serialize(Ar& ar) {
   ar(realization_, pending_, next_, taken_, mine_, realizations_, sums_, index_, series_);
 }
-
-void Vorticity::save(io::OutArchive& ar) const {
-  const_cast<Vorticity*>(this)->state(ar);
-}
+template void Vorticity::serialize(io::OutArchive&);
+template void Vorticity::serialize(io::InArchive&);
 
 void Vorticity::load(io::InArchive& ar) {
-  state(ar);
+  ar(*this);
   for (const auto& s : taken_)
     if (s.count.size() != grid_.cells())
       throw io::ArchiveError("vorticity: saved frame of another grid");
@@ -348,7 +345,7 @@ void Vorticity::write(io::h5::Group& group) const {
 
 void Vorticity::write_ensemble(io::h5::Group& group) const {
   const io::h5::DatasetOptions z{false, 4, {}};
-  const std::size_t F = frames_, nx = grid_.nx, ny = grid_.ny, cells = grid_.cells();
+  const std::size_t F = schedule_.count, nx = grid_.nx, ny = grid_.ny, cells = grid_.cells();
   const std::size_t R = index_.size();
   group.set_attr("description",
                  "vorticity and baroclinic production on a 2D grid in the piston frame (x from "
@@ -409,7 +406,8 @@ void Vorticity::write_ensemble(io::h5::Group& group) const {
 void Vorticity::read(const io::h5::Group& group) {
   const std::size_t cells = grid_.cells();
   const auto shape = group.open_dataset("density").shape();
-  if (shape.size() != 3 || shape[0] != frames_ || shape[1] != grid_.ny || shape[2] != grid_.nx)
+  if (shape.size() != 3 || shape[0] != schedule_.count || shape[1] != grid_.ny ||
+      shape[2] != grid_.nx)
     throw std::runtime_error("vorticity: the group's grid differs from the config's");
   pending_ = false;
   taken_.clear();
@@ -417,7 +415,7 @@ void Vorticity::read(const io::h5::Group& group) {
   for (int f = 0; f < kFields; ++f) {
     const std::string b = "ensemble_state/" + kFieldNames[static_cast<std::size_t>(f)] + "/";
     const ExactMoments::Raw raw = read_raw_moments(group, b);
-    if (raw.n.size() != frames_ * cells)
+    if (raw.n.size() != schedule_.count * cells)
       throw std::runtime_error("vorticity: ensemble_state of another shape");
     sums_.push_back(ExactMoments::from_raw(raw));
   }
@@ -428,16 +426,16 @@ void Vorticity::read(const io::h5::Group& group) {
                        .read<double>();
     for (std::size_t r = 0; r < index_.size(); ++r)
       series_member(series_[r], k)
-          ->assign(a.data.begin() + static_cast<std::ptrdiff_t>(r * frames_),
-                   a.data.begin() + static_cast<std::ptrdiff_t>((r + 1) * frames_));
+          ->assign(a.data.begin() + static_cast<std::ptrdiff_t>(r * schedule_.count),
+                   a.data.begin() + static_cast<std::ptrdiff_t>((r + 1) * schedule_.count));
   }
   realizations_ = group.attr<std::int64_t>("realizations").at(0);
 }
 
 void Vorticity::summarize(nlohmann::json& summary) const {
   // The peak of the ensemble-mean excess enstrophy (enstrophy above its noise floor).
-  std::vector<double> mean(frames_, kNaN);
-  for (std::size_t q = 0; q < frames_; ++q) {
+  std::vector<double> mean(schedule_.count, kNaN);
+  for (std::size_t q = 0; q < schedule_.count; ++q) {
     ExactMoments one(1);
     for (const auto& s : series_) one.add(0, s.enstrophy[q] - s.enstrophy_noise[q]);
     if (pending_) one.add(0, mine_.enstrophy[q] - mine_.enstrophy_noise[q]);
@@ -447,7 +445,7 @@ void Vorticity::summarize(nlohmann::json& summary) const {
   summary["vorticity_ensemble_peak_enstrophy"] = ens;
   summary["vorticity_ensemble_peak_enstrophy_time"] =
       std::isnan(ens) ? kNaN : static_cast<double>(at) * opt_.interval;
-  summary["vorticity_frames"] = frames_;
+  summary["vorticity_frames"] = schedule_.count;
 }
 
 std::unique_ptr<Observable> make_vorticity(const Config& cfg, const ObservableSetup& setup) {

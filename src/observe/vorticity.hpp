@@ -34,6 +34,7 @@
 #include "io/config.hpp"
 #include "observe/exact_moments.hpp"
 #include "observe/observable.hpp"
+#include "observe/sampled_observable.hpp"
 
 namespace hardshock {
 
@@ -79,8 +80,9 @@ struct VorticityZone {
 VorticityZone vorticity_zone(const VorticityGrid& g, const VorticityCellSums& s,
                              const VorticityFrame& f, double piston_speed, double number_density);
 
-class Vorticity : public Observable, public SystemEvent {
+class Vorticity : public ObservableOf<Vorticity>, public SystemEvent {
  public:
+  static constexpr const char* kName = "vorticity";
   struct Options {
     double cell;            ///< lambda1
     double interval;        ///< tau1 between frames
@@ -91,20 +93,18 @@ class Vorticity : public Observable, public SystemEvent {
   };
   Vorticity(const ObservableSetup& setup, const Options& o);
 
-  std::string name() const override { return "vorticity"; }
   SystemEvent* system_event() override { return this; }
   double next_time() const override;
   void execute(Simulation& sim) override;
   void scalars(ObservableScalars& out) const override;
-  void save(io::OutArchive& ar) const override;
   void load(io::InArchive& ar) override;
-  void merge(const Observable& other) override;
+  void merge_same(const Vorticity& o);
   void write(io::h5::Group& group) const override;
   void read(const io::h5::Group& group) override;
   void summarize(nlohmann::json& summary) const override;
 
   const VorticityGrid& grid() const { return grid_; }
-  std::size_t frames() const { return frames_; }
+  std::size_t frames() const { return schedule_.count; }
   /// The fields of this realization's frame k (taken frames only), for tests.
   VorticityFrame frame(std::size_t k) const;
 
@@ -118,6 +118,8 @@ class Vorticity : public Observable, public SystemEvent {
   };
   /// Ensemble fields, in the order of kFieldNames.
   static const std::vector<std::string>& field_names();
+  template <class Ar>
+  void serialize(Ar& ar);  // the whole state (io/archive.hpp)
 
  private:
   void absorb();                          // this realization into the ensemble sums
@@ -126,13 +128,10 @@ class Vorticity : public Observable, public SystemEvent {
   void check_new(std::int64_t index) const;  // throws if `index` is merged already
   void allocate();
   void write_ensemble(io::h5::Group& group) const;  // no pending realization, sums allocated
-  template <class Ar>
-  void state(Ar& ar);
 
   VorticityGrid grid_;
   Options opt_;
-  double t_start_ = 0;
-  std::size_t frames_ = 0;
+  FrameSchedule schedule_;
   // This realization until it is merged (realization_ >= 0 and pending_).
   std::int64_t realization_ = -1;
   bool pending_ = false;
