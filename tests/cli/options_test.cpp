@@ -52,7 +52,7 @@ TEST(Options, ConfigArgsTakeSetsAndOneConfig) {
                                          "d.toml"};
   ConfigArgs c;
   ArgWalk a(args);
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < 3; ++k) {  // --set VALUE, c.toml, --set=VALUE
     ASSERT_TRUE(a.next());
     EXPECT_TRUE(c.take(a));
   }
