@@ -5,22 +5,23 @@
 #
 # Runs with each binary, in WORKDIR/a and WORKDIR/b (default: a fresh directory under /tmp), the
 # same small runs (each a few seconds): a shock ensemble (2 realizations, with the shock
-# observables vorticity, virial_pressure and upstream_noise), `analyze` of it, its two halves
+# observables vorticity, virial_pressure and upstream_noise), `analyze` of it, the continuum
+# model of the same piston problem (`hydro`) and its `compare` with the MD run, its two halves
 # (--realizations-range 0:1 and 1:2) and their `merge`, an equilibrium run and a cooling run
 # (with their default observables, and virial_pressure in equilibrium), an activated cooling run
 # (the activated reference ODE), and a two-point `sweep` (end-state registration: the elastic
-# plateau and the isotherm). Then compares every output file of a with the one of b and prints
-# one line per file: "identical" or "DIFFERENT". Exit 0 when every file is identical, 1
-# otherwise, 2 when a run fails.
+# plateau, and a point still hot at its end). Then compares every output file of a with the one
+# of b and prints one line per file: "identical" or "DIFFERENT". Exit 0 when every file is
+# identical, 1 otherwise, 2 when a run fails.
 #
 # What legitimately differs between two builds is the provenance (io/provenance.*): the git
 # commit and dirty flag of the build in summary.json ("provenance": commit, dirty, and the UTC
-# "date"), in the HDF5 root attributes (hardshock_commit, hardshock_dirty; H5MD files: commit and
-# dirty of /h5md/creator) and in sweep.csv's
-# header line; and the wall-clock keys of summary.json (wall_seconds, *_per_second). Those are
-# left out of the comparison (and only those): a file equal to the byte is "identical"; an HDF5
-# file whose datasets and attributes are equal to the bit but for those two root attributes is
-# "identical (but for provenance)", likewise a JSON or CSV file.
+# "date"; compare.json: the commit of run_a and run_b), in the HDF5 root attributes
+# (hardshock_commit, hardshock_dirty; H5MD files: commit and dirty of /h5md/creator) and in
+# sweep.csv's header line; and the wall-clock keys of summary.json (wall_seconds*,
+# *_per_second*). Those are left out of the comparison (and only those): a file equal to the
+# byte is "identical"; a file equal but for them (HDF5: every dataset and attribute to the bit,
+# object references by the path they point to) is "identical (but for provenance / wall clock)".
 set -euo pipefail
 
 if [[ $# -lt 2 || $# -gt 3 ]]; then
@@ -49,6 +50,10 @@ run_all() {
                --set observe.list=vorticity,virial_pressure,upstream_noise)
   "$bin" run "${shock[@]}" "${common[@]}" --out shock >/dev/null
   "$bin" analyze shock >/dev/null
+  "$bin" hydro --set system.n=3000 --set run.piston_displacement=16 --set piston.speed=12 \
+    --set collision.model=activated --set collision.threshold=5 --set collision.restitution=0.9 \
+    --out hydro >/dev/null
+  "$bin" compare shock hydro --out compare.json >/dev/null
   "$bin" run "${shock[@]}" "${common[@]}" --realizations-range 0:1 --out part0 >/dev/null
   "$bin" run "${shock[@]}" "${common[@]}" --realizations-range 1:2 --out part1 >/dev/null
   "$bin" merge part0 part1 --out merged >/dev/null
@@ -106,7 +111,8 @@ def strip_json(v, top=True):
         for k, x in v.items():
             if is_wall_clock(k):
                 continue
-            if k == "provenance" and isinstance(x, dict):
+            # summary.json's provenance; compare.json's run_a / run_b (the commit of each run)
+            if k in ("provenance", "run_a", "run_b") and isinstance(x, dict):
                 x = {p: y for p, y in x.items() if p not in JSON_PROVENANCE}
             out[k] = strip_json(x, False)
         return out
