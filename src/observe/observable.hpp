@@ -84,8 +84,9 @@ class Observable {
 };
 
 /// What every observable type does alike, written once (CRTP): name() is `Derived::kName`,
-/// save() writes the type's one checkpoint visitor `serialize(Ar&)` (io/archive.hpp; load()
-/// reads it back with the type's own checks of the saved shape), and merge() hands the other
+/// save() and load() write and read the type's one checkpoint visitor `serialize(Ar&)`
+/// (io/archive.hpp; after loading, `Derived::check_loaded()`, where the type has one, throws
+/// io::ArchiveError for a state saved with another configuration), and merge() hands the other
 /// observable, of the same type, to `Derived::merge_same`. `Base` is Observable or one of its
 /// refinements (SampledObservable).
 template <class Derived, class Base = Observable>
@@ -94,6 +95,11 @@ class ObservableOf : public Base {
   using Base::Base;
   std::string name() const final { return Derived::kName; }
   void save(io::OutArchive& ar) const final { ar(static_cast<const Derived&>(*this)); }
+  void load(io::InArchive& ar) final {
+    auto& self = static_cast<Derived&>(*this);
+    ar(self);
+    if constexpr (requires { self.check_loaded(); }) self.check_loaded();
+  }
   void merge(const Observable& other) final {
     static_cast<Derived&>(*this).merge_same(dynamic_cast<const Derived&>(other));
   }

@@ -310,8 +310,7 @@ void PairCorrelation::scalars(ObservableScalars& out) const {
   out["pair_correlation_contact"] = contact();
 }
 
-void PairCorrelation::load(io::InArchive& ar) {
-  ar(*this);
+void PairCorrelation::check_loaded() const {
   if (counts_.size() != p_.bins || sum_g_.size() != p_.bins || sum_g2_.size() != p_.bins)
     throw io::ArchiveError("pair_correlation: " + std::to_string(counts_.size()) +
                            " bins saved, configured " + std::to_string(p_.bins));

@@ -57,7 +57,6 @@ class PairCorrelation final : public ObservableOf<PairCorrelation, SampledObserv
 
   // ---- Observable
   void scalars(ObservableScalars& out) const override;
-  void load(io::InArchive& ar) override;
   void merge_same(const PairCorrelation& o);
   void write(io::h5::Group& group) const override;
   void read(const io::h5::Group& group) override;
@@ -83,6 +82,7 @@ class PairCorrelation final : public ObservableOf<PairCorrelation, SampledObserv
   void serialize(Ar& ar) {  // the whole state (io/archive.hpp)
     ar(schedule_, counts_, samples_, realizations_, sum_g_, sum_g2_);
   }
+  void check_loaded() const;  ///< the bins of the configuration
 
  private:
   void check_same(const PairCorrelation& o) const;

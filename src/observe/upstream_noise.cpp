@@ -181,10 +181,6 @@ void UpstreamNoise::serialize(Ar& ar) {
 template void UpstreamNoise::serialize(io::OutArchive&);
 template void UpstreamNoise::serialize(io::InArchive&);
 
-void UpstreamNoise::load(io::InArchive& ar) {
-  ar(*this);
-}
-
 void UpstreamNoise::merge_same(const UpstreamNoise& o) {
   if (o.ny_ != ny_) throw std::runtime_error("upstream_noise: merging spectra of different modes");
   UpstreamNoise src = o;

@@ -60,7 +60,6 @@ class UpstreamNoise : public ObservableOf<UpstreamNoise>, public SystemEvent {
   void execute(Simulation& sim) override;
   void finish(const Simulation& sim) override;
   void scalars(ObservableScalars& out) const override;
-  void load(io::InArchive& ar) override;
   void merge_same(const UpstreamNoise& o);
   void write(io::h5::Group& group) const override;
   void read(const io::h5::Group& group) override;

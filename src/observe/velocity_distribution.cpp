@@ -156,9 +156,9 @@ void VelocityDistribution::scalars(ObservableScalars& out) const {
   out["velocity_distribution_a2"] = a2();
 }
 
-void VelocityDistribution::load(io::InArchive& ar) {
-  const std::size_t bx = counts_x_.size(), bc = counts_c_.size();
-  ar(*this);
+void VelocityDistribution::check_loaded() const {
+  // The constructor's bins (p_.bin_width = c_max / bins since).
+  const auto bc = static_cast<std::size_t>(std::llround(p_.c_max / p_.bin_width)), bx = 2 * bc;
   if (counts_x_.size() != bx || counts_c_.size() != bc || sum_fx_.size() != bx ||
       sum_fc_.size() != bc)
     throw io::ArchiveError("velocity_distribution: saved with other bins");

@@ -41,7 +41,6 @@ class VelocityDistribution final : public ObservableOf<VelocityDistribution, Sam
 
   // ---- Observable
   void scalars(ObservableScalars& out) const override;
-  void load(io::InArchive& ar) override;
   void merge_same(const VelocityDistribution& o);
   void write(io::h5::Group& group) const override;
   void read(const io::h5::Group& group) override;
@@ -73,6 +72,7 @@ class VelocityDistribution final : public ObservableOf<VelocityDistribution, Sam
     ar(schedule_, counts_x_, counts_c_, over_x_, over_c_, velocities_, samples_, sum_c4_,
        realizations_, sum_fx_, sum_fx2_, sum_fc_, sum_fc2_);
   }
+  void check_loaded() const;  ///< the bins of the configuration
 
  private:
   std::vector<double> density(const std::vector<std::int64_t>& counts) const;

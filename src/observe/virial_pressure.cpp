@@ -271,8 +271,7 @@ void VirialPressure::serialize(Ar& ar) {
 template void VirialPressure::serialize(io::OutArchive&);
 template void VirialPressure::serialize(io::InArchive&);
 
-void VirialPressure::load(io::InArchive& ar) {
-  ar(*this);
+void VirialPressure::check_loaded() const {
   for (const auto& s : taken_)
     if (s.count.size() != strips_.strips)
       throw io::ArchiveError("virial_pressure: saved frame of another strip count");

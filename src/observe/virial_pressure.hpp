@@ -92,7 +92,6 @@ class VirialPressure : public ObservableOf<VirialPressure>,
   void on_pair(const PairImpact& impact) override;
   void finish(const Simulation& sim) override;
   void scalars(ObservableScalars& out) const override;
-  void load(io::InArchive& ar) override;
   void merge_same(const VirialPressure& o);
   void write(io::h5::Group& group) const override;
   void read(const io::h5::Group& group) override;
@@ -106,7 +105,8 @@ class VirialPressure : public ObservableOf<VirialPressure>,
   /// Ensemble fields, in the order the group holds them.
   static const std::vector<std::string>& field_names();
   template <class Ar>
-  void serialize(Ar& ar);  // the whole state (io/archive.hpp)
+  void serialize(Ar& ar);     // the whole state (io/archive.hpp)
+  void check_loaded() const;  ///< every saved frame has the configured strips
 
  private:
   void take(const Simulation& sim);

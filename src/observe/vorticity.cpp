@@ -310,8 +310,7 @@ void Vorticity::serialize(Ar& ar) {
 template void Vorticity::serialize(io::OutArchive&);
 template void Vorticity::serialize(io::InArchive&);
 
-void Vorticity::load(io::InArchive& ar) {
-  ar(*this);
+void Vorticity::check_loaded() const {
   for (const auto& s : taken_)
     if (s.count.size() != grid_.cells())
       throw io::ArchiveError("vorticity: saved frame of another grid");

@@ -97,7 +97,6 @@ class Vorticity : public ObservableOf<Vorticity>, public SystemEvent {
   double next_time() const override;
   void execute(Simulation& sim) override;
   void scalars(ObservableScalars& out) const override;
-  void load(io::InArchive& ar) override;
   void merge_same(const Vorticity& o);
   void write(io::h5::Group& group) const override;
   void read(const io::h5::Group& group) override;
@@ -119,7 +118,8 @@ class Vorticity : public ObservableOf<Vorticity>, public SystemEvent {
   /// Ensemble fields, in the order of kFieldNames.
   static const std::vector<std::string>& field_names();
   template <class Ar>
-  void serialize(Ar& ar);  // the whole state (io/archive.hpp)
+  void serialize(Ar& ar);     // the whole state (io/archive.hpp)
+  void check_loaded() const;  ///< every saved frame has the configured grid
 
  private:
   void absorb();                          // this realization into the ensemble sums
