@@ -19,7 +19,7 @@
 # "date"; compare.json: the commit of run_a and run_b), in the HDF5 root attributes
 # (hardshock_commit, hardshock_dirty; H5MD files: commit and dirty of /h5md/creator) and in
 # sweep.csv's header line; and the wall-clock keys of summary.json (wall_seconds*,
-# *_per_second*). Those are left out of the comparison (and only those): a file equal to the
+# *_per_second*, sampling_fraction*: scenario/summary_stats.hpp kWallClockScalars). Those are left out of the comparison (and only those): a file equal to the
 # byte is "identical"; a file equal but for them (HDF5: every dataset and attribute to the bit,
 # object references by the path they point to) is "identical (but for provenance / wall clock)".
 set -euo pipefail
@@ -102,7 +102,7 @@ JSON_PROVENANCE = {"commit", "dirty", "date"}
 
 
 def is_wall_clock(key):
-    return "wall_seconds" in key or "per_second" in key
+    return "wall_seconds" in key or "per_second" in key or key.startswith("sampling_fraction")
 
 
 def strip_json(v, top=True):

@@ -11,6 +11,7 @@
 #include "analysis/reduce.hpp"
 #include "io/config.hpp"
 #include "io/hdf5.hpp"
+#include "io/text_file.hpp"
 #include "theory/eos.hpp"
 #include "theory/shock.hpp"
 
@@ -18,10 +19,7 @@ namespace hardshock::analysis {
 namespace fs = std::filesystem;
 
 nlohmann::json read_summary(const std::string& run_dir) {
-  std::ifstream in(fs::path(run_dir) / "summary.json");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return nlohmann::json::parse(s.str());
+  return io::read_json(fs::path(run_dir) / "summary.json");
 }
 
 double summary_number(const nlohmann::json& summary, const char* key) {

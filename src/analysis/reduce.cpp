@@ -14,20 +14,13 @@
 #include "io/atomic_file.hpp"
 #include "io/hdf5.hpp"
 #include "io/provenance.hpp"
+#include "io/text_file.hpp"
 
 namespace hardshock::analysis {
 namespace fs = std::filesystem;
 namespace h5 = io::h5;
 
 namespace {
-
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw std::runtime_error(p.string() + " cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// The files copied as they are.
 const char* const kCopied[] = {"summary.json", "config.toml", "analysis.json", "sweep.csv",
@@ -137,7 +130,7 @@ ReduceSummary reduce_runs(const fs::path& runs, const fs::path& out) {
     fs::create_directories(target);
     for (const char* file : kCopied) {
       if (!fs::exists(dir / file)) continue;
-      std::string bytes = read_bytes(dir / file);
+      std::string bytes = io::read_text(dir / file);
       if (std::string_view(file) == "summary.json")
         bytes = dated_summary(dir / file, std::move(bytes));
       io::write_text_atomic(target / file, bytes);

@@ -18,6 +18,7 @@
 #include "analysis/reduce.hpp"
 #include "analysis/statistics.hpp"
 #include "io/hdf5.hpp"
+#include "io/text_file.hpp"
 #include "theory/activation.hpp"
 #include "theory/shock.hpp"
 
@@ -307,11 +308,7 @@ class Source {
   }
 
   std::string text(const std::string& rel) const {
-    std::ifstream in(root_ / rel);
-    if (!in) return {};
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
+    return io::try_read_text(root_ / rel).value_or(std::string());
   }
 
  private:

@@ -9,19 +9,13 @@
 #include "io/atomic_file.hpp"
 #include "io/config.hpp"
 #include "io/provenance.hpp"
+#include "io/text_file.hpp"
 #include "scenario/scenarios.hpp"
 
 namespace hardshock {
 namespace {
 namespace fs = std::filesystem;
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) throw std::runtime_error(p.string() + " cannot be read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 }  // namespace
 
 int merge_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -67,7 +61,7 @@ int merge_command(const std::vector<std::string>& args, std::ostream& out, std::
   std::string config_text;
   try {
     for (const auto& d : dirs) {
-      const std::string c = read_file(fs::path(d) / "config.toml");
+      const std::string c = io::read_text(fs::path(d) / "config.toml");
       if (config_text.empty())
         config_text = c;
       else if (c != config_text) {

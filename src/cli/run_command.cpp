@@ -16,6 +16,7 @@
 #include "io/atomic_file.hpp"
 #include "io/config.hpp"
 #include "io/provenance.hpp"
+#include "io/text_file.hpp"
 #include "parallel/mpi.hpp"
 #include "scenario/checkpoint.hpp"
 #include "scenario/scenarios.hpp"
@@ -79,11 +80,6 @@ std::map<std::string, std::string> flat(const Config& c) {
     m[(table.empty() ? "" : table + ".") + line.substr(0, eq)] = line.substr(eq + 3);
   }
   return m;
-}
-
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 ProgressMode parse_progress(const std::string& v) {
@@ -233,7 +229,7 @@ int execute(const Config& cfg, RunOptions opt, const std::string& out_dir,
   std::optional<Checkpoint> ck;
   if (checkpoint_interval > 0) {
     ck.emplace(ckdir, checkpoint_interval, scenario,
-               Checkpoint::run_identity(read_text(ckdir / "config.toml")));
+               Checkpoint::run_identity(io::try_read_text(ckdir / "config.toml").value_or("")));
     opt.checkpoint = &*ck;
     install_stop_handlers();
   }
@@ -312,7 +308,7 @@ int resume_command(const std::string& resume, const ConfigArgs& given_config,
   cfg.validate();
   nlohmann::json run;
   try {
-    run = nlohmann::json::parse(read_text(ckdir / "run.json"));
+    run = nlohmann::json::parse(io::try_read_text(ckdir / "run.json").value_or(""));
     opt.first_realization = run.at("first_realization").get<std::int64_t>();
     opt.end_realization = run.at("end_realization").get<std::int64_t>();
     opt.check = run.at("check").get<bool>();

@@ -9,6 +9,7 @@
 #include <limits>
 #include <sstream>
 
+#include "io/text_file.hpp"
 #include "physics/collision_models.hpp"
 #include "physics/initial_state.hpp"
 
@@ -198,9 +199,9 @@ std::vector<KeySpec> build_schema() {
   add(real_key("observe.velocity_distribution.bin_width", "0.05",
                {.min = 0, .max = 10, .min_open = true}, "v_T",
                "velocity_distribution: bin width (rounded so that whole bins fill [0, c_max))"));
-  add(real_key("observe.velocity_distribution.interval", "2.0", {.min = 0, .max = 1e9}, "tau1",
-               "velocity_distribution: time between samples, about two collision times by "
-               "default (0: sampling.interval)"));
+  add(real_key("observe.velocity_distribution.interval", "1.0", {.min = 0, .max = 1e9}, "tau1",
+               "velocity_distribution: time between samples, about one collision time by "
+               "default, two in the equilibrium scenario (0: sampling.interval)"));
   add(real_key("observe.vorticity.cell", "0.0", {.min = 0, .max = 1e9}, "lambda1",
                "vorticity observable: cell side of its piston-frame grid (0: sampling.grid_cell; "
                "the side along y is adjusted to tile Ly)"));
@@ -449,12 +450,10 @@ const KeySpec* find_key(const std::string& name) {
 }
 
 bool same_resolved_config(const std::filesystem::path& file, const Config& cfg) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::optional<std::string> text = io::try_read_text(file);
+  if (!text) return false;
   const std::string now = cfg.to_toml(false);
-  if (text.str() == now) return true;
+  if (*text == now) return true;
   try {
     return Config::load(file.string()).to_toml(false) == now;
   } catch (const std::exception&) {
@@ -492,6 +491,9 @@ const std::vector<ScenarioDefault>& scenario_defaults() {
       // than that repeat each other, while each costs a sync of every disk: at 0.05 tau1 that
       // made a dense run 1.5x slower (issue 18).
       {.scenario = "equilibrium", .key = "sampling.interval", .value = "1.0"},
+      // Its histograms every two: with the sampler's sync they kept the sampling under 5% at
+      // eta 0.65 (issue 18). A scenario default, so the other scenarios' configs stay as they were.
+      {.scenario = "equilibrium", .key = "observe.velocity_distribution.interval", .value = "2.0"},
       {.scenario = "cooling", .key = "boundary.x", .value = "\"periodic\""},
       {.scenario = "cooling", .key = "boundary.y", .value = "\"periodic\""},
       {.scenario = "cooling", .key = "system.aspect_ratio", .value = "1.0"},

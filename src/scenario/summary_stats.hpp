@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "io/text_file.hpp"
 #include "stats/mean_stderr.hpp"
 
 namespace hardshock {
@@ -107,13 +108,7 @@ inline nlohmann::json per_realization_json(const std::vector<std::int64_t>& inde
 /// A part's summary.json (the per-realization table a merge reads); std::runtime_error naming the
 /// file if it cannot be read or parsed.
 inline nlohmann::json read_summary(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error(file.string() + " cannot be read");
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(file.string() + " is not JSON: " + e.what());
-  }
+  return io::read_json(file);
 }
 
 /// The inverse of per_realization_json (null reads as NaN); throws std::runtime_error naming
