@@ -12,6 +12,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli/theory_command.hpp"
@@ -159,6 +160,15 @@ TEST(TheoryEos, HelfandPressureAndCompressibility) {
     const double h = 1e-6;
     const double d = ((eta + h) * helfand(eta + h) - (eta - h) * helfand(eta - h)) / (2 * h);
     EXPECT_NEAR(th::helfand_s0(eta), 1.0 / d, 1e-8) << eta;
+  }
+  // The pressure ratio across a jump (rho2/rho1, T2/T1 at eta1) is the ratio of the two Helfand
+  // pressures, eta2 = eta1 rho2/rho1: the elastic plateau's p2/p1 of `hardshock sweep`.
+  for (double eta1 : {0.012, 0.1}) {
+    for (const auto [dr, tr] : {std::pair{1.0, 1.0}, {3.5, 40.0}, {4.2, 0.25}}) {
+      const double ref = th::helfand_pressure(dr, tr, eta1 * dr) / th::helfand_pressure(1, 1, eta1);
+      EXPECT_NEAR(th::helfand_pressure_ratio(dr, tr, eta1), ref, 1e-13 * ref)
+          << "eta1 " << eta1 << ", rho2/rho1 " << dr << ", T2/T1 " << tr;
+    }
   }
 }
 
