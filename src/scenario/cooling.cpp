@@ -280,10 +280,7 @@ void Cooling::run(Realization& r, const RealizationContext& ctx) const {
 }
 
 void Cooling::absorb(Ensemble& e, const std::filesystem::path& part) const {
-  std::vector<std::int64_t> index;
-  std::vector<Scalars> scalars;
-  read_per_realization(read_summary(part / "summary.json"), (part / "summary.json").string(), index,
-                       scalars);
+  auto [index, scalars] = read_part_table(part);
   const std::filesystem::path file = part / "cooling.h5";
   auto f = io::h5::File::open_read(file);
   if (!f.exists("ensemble_state/index"))
@@ -418,12 +415,7 @@ nlohmann::json Cooling::write(const Ensemble& e, io::OutputDir& dir) const {
   nlohmann::json out;
   out["scenario"] = kName;
   out["realizations"] = R;
-  out["n"] = g_.n;
-  out["packing_fraction"] = g_.packing_fraction;
-  out["diameter"] = g_.diameter;
-  out["lx"] = g_.lx;
-  out["ly"] = g_.ly;
-  out["number_density"] = g_.number_density;
+  add_geometry(out, g_);
   out["collision_model"] = cfg_.string("collision.model");
   out["restitution"] = eps_;
   out["duration"] = times_.back();

@@ -141,10 +141,7 @@ void Equilibrium::run(Realization& r, const RealizationContext& ctx) const {
 }
 
 void Equilibrium::absorb(Ensemble& e, const std::filesystem::path& part) const {
-  std::vector<std::int64_t> index;
-  std::vector<Scalars> scalars;
-  read_per_realization(read_summary(part / "summary.json"), (part / "summary.json").string(), index,
-                       scalars);
+  auto [index, scalars] = read_part_table(part);
   merge_in_order(e.scalars, std::move(scalars), merge_index(e.index, index));
   if (!e.observables.empty()) e.observables.merge_file(part / "observables.h5");
 }
@@ -154,12 +151,7 @@ nlohmann::json Equilibrium::write(const Ensemble& e, io::OutputDir& dir) const {
   nlohmann::json out;
   out["scenario"] = kName;
   out["realizations"] = e.scalars.size();
-  out["n"] = g_.n;
-  out["packing_fraction"] = g_.packing_fraction;
-  out["diameter"] = g_.diameter;
-  out["lx"] = g_.lx;
-  out["ly"] = g_.ly;
-  out["number_density"] = g_.number_density;
+  add_geometry(out, g_);
   add_ensemble_stats(out, e.scalars);
   add_totals(out, e.scalars);
   out["activated_fraction"] = activated_fraction(e.scalars);

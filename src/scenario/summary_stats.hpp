@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "io/text_file.hpp"
+#include "physics/initial_state.hpp"
 #include "stats/mean_stderr.hpp"
 
 namespace hardshock {
@@ -76,6 +77,17 @@ inline void add_totals(nlohmann::json& out, const std::vector<Scalars>& runs) {
   out["overlap_problems"] = ovl;
 }
 
+/// The box of a homogeneous run (equilibrium, cooling): n, packing_fraction, diameter (lambda1),
+/// lx, ly (lambda1) and number_density (1/lambda1^2).
+inline void add_geometry(nlohmann::json& out, const SystemGeometry& g) {
+  out["n"] = g.n;
+  out["packing_fraction"] = g.packing_fraction;
+  out["diameter"] = g.diameter;
+  out["lx"] = g.lx;
+  out["ly"] = g.ly;
+  out["number_density"] = g.number_density;
+}
+
 /// Activated over all disk-disk collisions of the ensemble (0 without collisions).
 inline double activated_fraction(const std::vector<Scalars>& runs) {
   double coll = 0, act = 0;
@@ -130,6 +142,19 @@ inline void read_per_realization(const nlohmann::json& summary, const std::strin
       runs[q][key] =
           col[q].is_number() ? col[q].get<double>() : std::numeric_limits<double>::quiet_NaN();
   }
+}
+
+/// A part's per-realization table (DIR/summary.json of a run made with --realizations-range),
+/// what a merge folds: its realization indices and their scalars.
+struct PartTable {
+  std::vector<std::int64_t> index;
+  std::vector<Scalars> scalars;
+};
+inline PartTable read_part_table(const std::filesystem::path& part) {
+  const std::filesystem::path file = part / "summary.json";
+  PartTable t;
+  read_per_realization(read_summary(file), file.string(), t.index, t.scalars);
+  return t;
 }
 
 }  // namespace hardshock
