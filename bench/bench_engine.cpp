@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/lattice_start.hpp"
 #include "engine/rng.hpp"
 #include "engine/simulation.hpp"
 #include "physics/collision_rules.hpp"

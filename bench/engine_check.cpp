@@ -16,6 +16,7 @@
 #include <numbers>
 #include <vector>
 
+#include "engine/lattice_start.hpp"
 #include "engine/rng.hpp"
 #include "engine/simulation.hpp"
 #include "physics/initial_state.hpp"

@@ -20,6 +20,7 @@
 #include <fstream>
 #include <string>
 
+#include "engine/lattice_start.hpp"
 #include "engine/rng.hpp"
 #include "engine/simulation.hpp"
 #include "physics/collision_rules.hpp"

@@ -2,10 +2,6 @@
 // Initial state of a hard-disk gas, in the units of ../shared/PHYSICS.md: lengths in lambda1
 // (the initial Enskog mean free path), speeds in u_rms1, times in tau1 = lambda1 / u_rms1.
 #include <cstddef>
-#include <vector>
-
-#include "engine/rng.hpp"
-#include "engine/simulation.hpp"
 
 namespace hardshock {
 
@@ -26,8 +22,11 @@ SystemGeometry make_geometry(std::size_t n, double packing_fraction, double aspe
 /// the most disks the lattice start can place.
 std::size_t lattice_capacity(const SystemGeometry& g);
 
-/// N disks on a random subset of a square lattice (never overlapping, inside the walls), equal
-/// speeds in random directions, zero total momentum, u_rms = 1 exactly (N > 1).
-std::vector<Disk> lattice_start(const SystemGeometry& g, Rng& rng);
+/// The lattice of at least N sites with the widest spacing (>= d) that fits the box: nx columns
+/// by ny rows ({0, 0} when none does). engine/lattice_start.hpp places the disks on it.
+struct LatticeSites {
+  std::size_t nx, ny;
+};
+LatticeSites lattice_sites(const SystemGeometry& g);
 
 }  // namespace hardshock

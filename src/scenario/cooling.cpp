@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 
+#include "engine/lattice_start.hpp"
 #include "engine/rng.hpp"
 #include "io/hdf5.hpp"
 #include "io/provenance.hpp"

@@ -1,5 +1,7 @@
 #include "scenario/setup.hpp"
 
+#include "engine/lattice_start.hpp"
+
 namespace hardshock {
 
 SystemGeometry geometry_from(const Config& cfg) {

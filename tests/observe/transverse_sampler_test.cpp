@@ -12,6 +12,7 @@
 #include <span>
 #include <vector>
 
+#include "engine/lattice_start.hpp"
 #include "physics/initial_state.hpp"
 #include "synthetic_gas.hpp"
 
