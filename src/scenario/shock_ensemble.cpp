@@ -22,12 +22,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// Per-realization scalars measured by the wall clock: never in the HDF5 files (they would make
-// identical runs differ); summary.json lists them per realization instead.
-bool is_wall_clock(const std::string& key) {
-  return key == "wall_seconds" || key == "collisions_per_second";
-}
-
 // The per-realization series of the mergeable state (fields.h5 ensemble_state/NAME,
 // [realization][sample]; the spectrum [realization][sample * modes]).
 struct SeriesEntry {
@@ -79,7 +73,9 @@ void save_state(io::h5::File& f, const ShockEnsemble& e) {
   }
   if (!e.scalars.empty())
     for (const auto& [key, _] : e.scalars.front()) {
-      if (is_wall_clock(key)) continue;  // summary.json keeps these: files stay reproducible
+      // Wall-clock scalars (summary_stats.hpp) stay out of the HDF5 files, which would make
+      // identical runs differ: summary.json keeps them per realization.
+      if (is_wall_clock(key)) continue;
       std::vector<double> col;
       for (const auto& s : e.scalars) col.push_back(s.at(key));
       f.create_dataset<double>("ensemble_state/scalars/" + key, {R}, col)
