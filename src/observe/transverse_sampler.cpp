@@ -35,20 +35,35 @@ std::size_t peak_mode(std::span<const double> spectrum) {
   return best;
 }
 
-void add_transverse_spectrum(std::span<const double> c, std::span<double> spectrum) {
-  const std::size_t ny = c.size();
-  const double mean = mean_of(c);
-  for (std::size_t m = 1; m <= spectrum.size(); ++m) {
-    double re = 0, im = 0;
+TransverseDft::TransverseDft(std::size_t ny, std::size_t modes) : ny_(ny), modes_(modes) {
+  cos_.resize(modes * ny);
+  sin_.resize(modes * ny);
+  for (std::size_t m = 1; m <= modes; ++m)
     for (std::size_t j = 0; j < ny; ++j) {
       const double ph =
           2.0 * std::numbers::pi * static_cast<double>(m * j) / static_cast<double>(ny);
-      const double f = (c[j] - mean) / mean;
-      re += f * std::cos(ph);
-      im += f * std::sin(ph);
+      cos_[(m - 1) * ny + j] = std::cos(ph);
+      sin_[(m - 1) * ny + j] = std::sin(ph);
     }
-    spectrum[m - 1] += (re * re + im * im) / static_cast<double>(ny * ny);
+}
+
+void TransverseDft::add_spectrum(std::span<const double> c, std::span<double> spectrum) const {
+  const double mean = mean_of(c);
+  for (std::size_t m = 1; m <= modes_; ++m) {
+    const double* cs = cos_.data() + (m - 1) * ny_;
+    const double* sn = sin_.data() + (m - 1) * ny_;
+    double re = 0, im = 0;
+    for (std::size_t j = 0; j < ny_; ++j) {
+      const double f = (c[j] - mean) / mean;
+      re += f * cs[j];
+      im += f * sn[j];
+    }
+    spectrum[m - 1] += (re * re + im * im) / static_cast<double>(ny_ * ny_);
   }
+}
+
+void add_transverse_spectrum(std::span<const double> c, std::span<double> spectrum) {
+  TransverseDft(c.size(), spectrum.size()).add_spectrum(c, spectrum);
 }
 
 TransverseSampler::TransverseSampler(double t0, double dt, std::size_t samples, double w, double h,
@@ -65,6 +80,7 @@ TransverseSampler::TransverseSampler(double t0, double dt, std::size_t samples, 
   strips_ = static_cast<std::size_t>(std::ceil(lx / w));
   ny_ = std::max<std::size_t>(2, static_cast<std::size_t>(std::floor(ly / h)));
   rec_.modes = ny_ / 2;
+  dft_ = TransverseDft(ny_, rec_.modes);
   rec_.excess_variance.assign(samples, std::numeric_limits<double>::quiet_NaN());
   rec_.dominant_wavelength = rec_.excess_variance;
   rec_.zone_width = rec_.excess_variance;
@@ -107,7 +123,7 @@ void TransverseSampler::execute(Simulation& sim) {
     const double excess = transverse_excess_variance(c, eta_per_disk_);
     if (std::isnan(excess)) continue;
     var_sum += excess;
-    add_transverse_spectrum(c, std::span<double>(spec, rec_.modes));
+    dft_.add_spectrum(c, std::span<double>(spec, rec_.modes));
     ++used;
   }
   if (used == 0) return;

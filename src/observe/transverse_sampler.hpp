@@ -38,6 +38,21 @@ struct TransverseRecord {
 /// a hard-disk fluid's boundary too: about +(d/L) S0/mean at eta = 0.25 (tests/observe).
 double transverse_excess_variance(std::span<const double> counts, double eta_per_disk_in_cell);
 
+/// The DFT along y of add_transverse_spectrum with its phases tabulated: the same cos and sin
+/// of 2 pi m j / ny (the same expression, so the same doubles), computed once per geometry
+/// instead of once per strip and sample (they were a fifth of a weak shock's run time).
+class TransverseDft {
+ public:
+  TransverseDft() = default;
+  TransverseDft(std::size_t ny, std::size_t modes);
+  /// add_transverse_spectrum for counts.size() == ny and spectrum.size() == modes.
+  void add_spectrum(std::span<const double> counts, std::span<double> spectrum) const;
+
+ private:
+  std::size_t ny_ = 0, modes_ = 0;
+  std::vector<double> cos_, sin_;  // [mode - 1][j]
+};
+
 /// Adds one strip's power spectrum |DFT_y((c - mean) / mean)|^2 / ny^2, modes k = 1..ny/2, to
 /// spectrum[k - 1] (ny = counts.size(), spectrum.size() = ny / 2).
 void add_transverse_spectrum(std::span<const double> counts, std::span<double> spectrum);
@@ -64,6 +79,7 @@ class TransverseSampler : public SystemEvent {
   std::size_t samples_, next_ = 0, strips_, ny_;
   TransverseRecord rec_;
   std::vector<double> cells_, strip_u_, strip_n_;
+  TransverseDft dft_;
 };
 
 }  // namespace hardshock

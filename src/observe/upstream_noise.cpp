@@ -43,6 +43,7 @@ RegionSpectrum region_spectrum(const std::vector<double>& counts, std::size_t ny
   r.power.assign(ny / 2, 0.0);
   r.structure.assign(ny / 2, 0.0);
   std::vector<double> one(ny / 2);
+  const TransverseDft dft(ny, ny / 2);
   double total = 0;
   for (std::size_t s = begin; s < end && (s + 1) * ny <= counts.size(); ++s) {
     const std::span<const double> c(counts.data() + s * ny, ny);
@@ -50,7 +51,7 @@ RegionSpectrum region_spectrum(const std::vector<double>& counts, std::size_t ny
     for (double v : c) n += v;
     if (!(n >= min_count) || n <= 0) continue;
     std::fill(one.begin(), one.end(), 0.0);
-    add_transverse_spectrum(c, one);
+    dft.add_spectrum(c, one);
     for (std::size_t k = 0; k < one.size(); ++k) {
       r.power[k] += one[k];
       r.structure[k] += n * one[k];

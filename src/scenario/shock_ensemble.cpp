@@ -60,7 +60,9 @@ std::vector<double> flatten(const std::vector<std::vector<double>>& rows) {
 
 // The mergeable state: per-realization series and scalars, and the exact field sums.
 void save_state(io::h5::File& f, const ShockEnsemble& e) {
-  const io::h5::DatasetOptions z{false, 4, {}};
+  // gzip level 1: these are 100 arrays of [sample][strip] words (780 MB raw for a sweep point's
+  // 2801 samples), which level 4 compressed 2% smaller in 30% more time, all of it serial.
+  const io::h5::DatasetOptions z{.extendable = false, .gzip_level = 1, .chunk = {}};
   const std::size_t R = e.index.size();
   f.create_dataset<std::int64_t>("ensemble_state/index", {R}, e.index)
       .set_attr("units", "1 (realization index)");
