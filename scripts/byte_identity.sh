@@ -2,6 +2,10 @@
 # Byte identity of two hardshock binaries (issue 13: a refactoring keeps every output).
 #
 #   scripts/byte_identity.sh BIN_A BIN_B [WORKDIR]
+#   scripts/byte_identity.sh --compare DIR_A DIR_B
+#
+# The second form runs nothing: it compares two existing trees of outputs the same way, e.g. the
+# committed paper/results against those of a FULL rerun (`RESULTS=DIR paper/run_paper.sh`).
 #
 # Runs with each binary, in WORKDIR/a and WORKDIR/b (default: a fresh directory under /tmp), the
 # same small runs (each a few seconds): a shock ensemble (2 realizations, with the shock
@@ -24,15 +28,25 @@
 # object references by the path they point to) is "identical (but for provenance / wall clock)".
 set -euo pipefail
 
-if [[ $# -lt 2 || $# -gt 3 ]]; then
-  echo "usage: scripts/byte_identity.sh BIN_A BIN_B [WORKDIR]" >&2
+usage() {
+  echo "usage: scripts/byte_identity.sh BIN_A BIN_B [WORKDIR] | --compare DIR_A DIR_B" >&2
   exit 2
+}
+COMPARE=0
+if [[ ${1:-} == --compare ]]; then
+  [[ $# -eq 3 && -d $2 && -d $3 ]] || usage
+  COMPARE=1
+  A_ROOT=$(realpath "$2")
+  B_ROOT=$(realpath "$3")
+elif [[ $# -lt 2 || $# -gt 3 ]]; then
+  usage
+else
+  BIN_A=$(realpath "$1")
+  BIN_B=$(realpath "$2")
+  WORK=${3:-$(mktemp -d /tmp/byte_identity.XXXXXX)}
+  mkdir -p "$WORK"
+  WORK=$(realpath "$WORK")
 fi
-BIN_A=$(realpath "$1")
-BIN_B=$(realpath "$2")
-WORK=${3:-$(mktemp -d /tmp/byte_identity.XXXXXX)}
-mkdir -p "$WORK"
-WORK=$(realpath "$WORK")
 PY=/usr/bin/python3
 
 # The runs, in a directory of their own (relative paths, so both sides record the same ones).
@@ -78,6 +92,7 @@ run_all() {
 }
 
 for side in a b; do
+  [[ $COMPARE == 1 ]] && break
   bin=$BIN_A
   [[ $side == b ]] && bin=$BIN_B
   start=$(date +%s)
@@ -88,7 +103,11 @@ for side in a b; do
   echo "# $side: $("$bin" --version) ($(($(date +%s) - start)) s)"
 done
 
-"$PY" - "$WORK/a" "$WORK/b" <<'EOF'
+if [[ $COMPARE == 0 ]]; then
+  A_ROOT=$WORK/a
+  B_ROOT=$WORK/b
+fi
+"$PY" - "$A_ROOT" "$B_ROOT" <<'EOF'
 import json, os, sys
 
 import h5py
