@@ -1,5 +1,6 @@
 #pragma once
-// Progress on stderr while a run goes (simulated time, realizations done, collisions/s, ETA):
+// Progress on stderr while a run goes (simulated time, realizations done, collisions/s since the
+// line's previous print, ETA):
 //   ProgressMode::Terminal  one line rewritten in place (\r), at most twice a second;
 //   ProgressMode::Lines     a plain line every 30 s, the first after 30 s (batch jobs: Slurm,
 //                           nohup, CI logs; `--progress=lines:S` every S seconds);
@@ -8,6 +9,7 @@
 // Every realization carries a ProgressLine; they share one board (realizations done, the run's
 // start) and one throttle, so the threads of an ensemble print one line at a time. Progress
 // lines only read the clock and the counters: they never change a run.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -60,6 +62,22 @@ class ProgressBoard {
   std::mutex mutex_, output_;
 };
 
+/// The collisions a progress line has seen, counted across restarts of the engine's counters
+/// (thermalize() restarts them when the measurement begins; a resumed run starts from a
+/// checkpoint's): fed the counter at every check, a count below the one before is a restart and
+/// all of it is new. The first reading is the baseline, so a run resumed with large counters
+/// counts only what it does from then on.
+struct CollisionTally {
+  std::uint64_t total = 0;  ///< collisions since the first reading
+  std::uint64_t seen = 0;   ///< the counter at the last reading
+  bool started = false;
+  void read(std::uint64_t counter) {
+    if (started) total += counter >= seen ? counter - seen : counter;
+    started = true;
+    seen = counter;
+  }
+};
+
 class ProgressLine : public SystemEvent {
  public:
   static constexpr double kTerminalGap = 0.5;  ///< seconds between terminal updates
@@ -71,19 +89,24 @@ class ProgressLine : public SystemEvent {
         t_end_(t_end),
         interval_(interval),
         next_(t_begin + interval),
-        label_(label),
-        start_(std::chrono::steady_clock::now()) {}
+        label_(label) {}
   double next_time() const override {
     return mode_ != ProgressMode::Off ? next_ : Simulation::kNever;
   }
   void execute(Simulation& sim) override {
     next_ += interval_;
+    const auto now = std::chrono::steady_clock::now();
+    if (!tally_.started) mark_ = now;  // the rate counts from the first check
+    tally_.read(sim.counters().collisions);
     ProgressBoard& board = ProgressBoard::instance();
     if (!board.may_print(mode_ == ProgressMode::Lines ? board.lines_gap() : kTerminalGap)) return;
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    // The rate since this line's previous print (or its first check): the collisions of that
+    // stretch over its wall time.
+    const double wall = std::chrono::duration<double>(now - mark_).count();
+    const double rate = static_cast<double>(tally_.total - total_at_mark_) / std::max(wall, 1e-9);
+    mark_ = now;
+    total_at_mark_ = tally_.total;
     const double frac = std::clamp((sim.time() - t_begin_) / (t_end_ - t_begin_), 0.0, 1.0);
-    const double rate = static_cast<double>(sim.counters().collisions) / std::max(wall, 1e-9);
     // The run's fraction done: finished realizations plus this one's part.
     const double total = static_cast<double>(std::max<std::int64_t>(1, board.total()));
     const double run_frac = std::min(1.0, (static_cast<double>(board.done()) + frac) / total);
@@ -104,7 +127,9 @@ class ProgressLine : public SystemEvent {
   ProgressMode mode_;
   double t_begin_, t_end_, interval_, next_;
   const char* label_;
-  std::chrono::steady_clock::time_point start_;
+  CollisionTally tally_;
+  std::chrono::steady_clock::time_point mark_;  ///< the previous print (or the first check)
+  std::uint64_t total_at_mark_ = 0;             ///< tally_.total then
 };
 
 }  // namespace hardshock
