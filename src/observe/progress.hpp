@@ -81,28 +81,36 @@ struct CollisionTally {
 class ProgressLine : public SystemEvent {
  public:
   static constexpr double kTerminalGap = 0.5;  ///< seconds between terminal updates
+  /// The wall clock the rate is measured with (seconds; steady). Tests give their own.
+  using WallClock = double (*)();
+  static double steady_seconds() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
 
   /// Checks the wall clock every `interval` tau1 of simulated time.
-  ProgressLine(ProgressMode mode, double t_begin, double t_end, double interval, const char* label)
+  ProgressLine(ProgressMode mode, double t_begin, double t_end, double interval, const char* label,
+               WallClock clock = steady_seconds)
       : mode_(mode),
         t_begin_(t_begin),
         t_end_(t_end),
         interval_(interval),
         next_(t_begin + interval),
-        label_(label) {}
+        label_(label),
+        clock_(clock) {}
   double next_time() const override {
     return mode_ != ProgressMode::Off ? next_ : Simulation::kNever;
   }
   void execute(Simulation& sim) override {
     next_ += interval_;
-    const auto now = std::chrono::steady_clock::now();
+    const double now = clock_();
     if (!tally_.started) mark_ = now;  // the rate counts from the first check
     tally_.read(sim.counters().collisions);
     ProgressBoard& board = ProgressBoard::instance();
     if (!board.may_print(mode_ == ProgressMode::Lines ? board.lines_gap() : kTerminalGap)) return;
     // The rate since this line's previous print (or its first check): the collisions of that
     // stretch over its wall time.
-    const double wall = std::chrono::duration<double>(now - mark_).count();
+    const double wall = now - mark_;
     const double rate = static_cast<double>(tally_.total - total_at_mark_) / std::max(wall, 1e-9);
     mark_ = now;
     total_at_mark_ = tally_.total;
@@ -127,9 +135,10 @@ class ProgressLine : public SystemEvent {
   ProgressMode mode_;
   double t_begin_, t_end_, interval_, next_;
   const char* label_;
+  WallClock clock_;
   CollisionTally tally_;
-  std::chrono::steady_clock::time_point mark_;  ///< the previous print (or the first check)
-  std::uint64_t total_at_mark_ = 0;             ///< tally_.total then
+  double mark_ = 0;                  ///< clock_() at the previous print (or the first check)
+  std::uint64_t total_at_mark_ = 0;  ///< tally_.total then
 };
 
 }  // namespace hardshock
