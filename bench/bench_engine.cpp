@@ -48,7 +48,14 @@ struct Result {
   std::size_t bytes_per_disk = 0;
   std::size_t audit = 0;
   double energy_drift = 0;
+  // The prefetch depth in use at the end (the tuner's last winner under the default, auto).
+  const char* prefetch = "";
 };
+
+const char* prefetch_name(Prefetch p) {
+  const char* names[] = {"near", "light", "deep", "auto"};
+  return names[static_cast<int>(p)];
+}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -110,6 +117,7 @@ Result run_one(std::size_t n, double eta, double occupancy, std::uint64_t collis
   r.bytes_per_disk = sim.bytes_per_disk();
   r.energy_drift = std::abs(sim.kinetic_energy() - e0) / e0;
   if (do_audit) r.audit = sim.audit();
+  r.prefetch = prefetch_name(sim.prefetch_depth());
   return r;
 }
 
@@ -172,8 +180,10 @@ int main(int argc, char** argv) {
       for (int c = 0; c < CPU_SETSIZE; ++c)
         if (CPU_ISSET(c, &set)) allowed += (allowed.empty() ? "" : ",") + std::to_string(c);
     const char* names[] = {"baseline (SSE2)", "AVX2", "AVX-512F"};
-    std::printf("cpus allowed: %s (started on %d); pair kernel: %s\n", allowed.c_str(),
-                sched_getcpu(), names[static_cast<int>(Simulation::default_pair_kernel())]);
+    std::printf("cpus allowed: %s (started on %d); pair kernel: %s; prefetch: %s\n",
+                allowed.c_str(), sched_getcpu(),
+                names[static_cast<int>(Simulation::default_pair_kernel())],
+                prefetch_name(Simulation::default_prefetch()));
   }
 
   bool ok = true;
@@ -182,11 +192,11 @@ int main(int argc, char** argv) {
     std::printf(
         "N %zu eta %.4g: %.3f Mcoll/s (best %.3f, cpu %.3f), %.3f ev/coll (per collision: %.3f "
         "crossings, %.3f of them re-predicting, %.3f stale, %.3f other; %.1f pair tests), "
-        "wall %.2f s, setup %.2f s, %zu B/disk, audit %zu, dE/E %.1e\n",
+        "wall %.2f s, setup %.2f s, %zu B/disk, audit %zu, dE/E %.1e, prefetch %s\n",
         single_n, single_eta, r.rate_median / 1e6, r.rate_best / 1e6, r.rate_cpu / 1e6,
         r.events_per_collision, r.crossings_per_collision, r.repredicted_crossings_per_collision,
         r.stale_per_collision, r.other_per_collision, r.pair_tests_per_collision, r.wall, r.setup,
-        r.bytes_per_disk, r.audit, r.energy_drift);
+        r.bytes_per_disk, r.audit, r.energy_drift, r.prefetch);
     return r.audit == 0 ? 0 : 1;
   }
   if (table) {
@@ -199,18 +209,18 @@ int main(int argc, char** argv) {
     std::printf(
         "(per collision: cross/c cell crossings, repred/c crossings that re-predicted "
         "(stale cached pair), stale/c stale pair events, tests/c pair tests)\n");
-    std::printf("%7s %9s %9s %9s %8s %8s %9s %8s %8s %8s %8s %7s %6s %9s\n", "eta", "Mcoll/s",
+    std::printf("%7s %9s %9s %9s %8s %8s %9s %8s %8s %8s %8s %7s %6s %9s %9s\n", "eta", "Mcoll/s",
                 "best", "cpu", "target", "ev/coll", "cross/c", "repred/c", "stale/c", "tests/c",
-                "wall s", "B/disk", "audit", "dE/E");
+                "wall s", "B/disk", "audit", "dE/E", "prefetch");
     for (int k = 0; k < 4; ++k) {
       const Result r = run(n, etas[k], coll, 5.0, 5, true);
       std::printf(
           "%7.3f %9.3f %9.3f %9.3f %8.1f %8.3f %9.3f %8.3f %8.3f %8.1f %8.2f %7zu %6zu "
-          "%9.1e%s\n",
+          "%9.1e %9s%s\n",
           etas[k], r.rate_median / 1e6, r.rate_best / 1e6, r.rate_cpu / 1e6, targets[k] / 1e6,
           r.events_per_collision, r.crossings_per_collision, r.repredicted_crossings_per_collision,
           r.stale_per_collision, r.pair_tests_per_collision, r.wall, r.bytes_per_disk, r.audit,
-          r.energy_drift, r.rate_median >= targets[k] ? "" : "  (below target)");
+          r.energy_drift, r.prefetch, r.rate_median >= targets[k] ? "" : "  (below target)");
       ok = ok && r.audit == 0;
       std::fflush(stdout);
     }
@@ -220,8 +230,9 @@ int main(int argc, char** argv) {
     const std::uint64_t coll = quick ? 2'000'000 : 10'000'000;
     std::printf("\neta = 0.1, %llu collisions measured per N\n",
                 static_cast<unsigned long long>(coll));
-    std::printf("%9s %10s %10s %10s %8s %8s %8s %7s %8s %8s\n", "N", "ns/coll", "Mcoll/s",
-                "cpu ns/c", "ev/coll", "wall s", "setup s", "B/disk", "vs 1e4", "cpu vs");
+    std::printf("%9s %10s %10s %10s %8s %8s %8s %7s %8s %8s %9s\n", "N", "ns/coll", "Mcoll/s",
+                "cpu ns/c", "ev/coll", "wall s", "setup s", "B/disk", "vs 1e4", "cpu vs",
+                "prefetch");
     double ref = 0, ref_cpu = 0;
     for (const std::size_t n : ns) {
       const Result r = run(n, 0.1, coll, 2.0, 5, false);
@@ -235,9 +246,9 @@ int main(int argc, char** argv) {
         std::snprintf(rel, sizeof rel, "%+.0f%%", 100.0 * (ns_per / ref - 1.0));
         std::snprintf(rel_cpu, sizeof rel_cpu, "%+.0f%%", 100.0 * (cpu_ns / ref_cpu - 1.0));
       }
-      std::printf("%9zu %10.1f %10.3f %10.1f %8.3f %8.2f %8.2f %7zu %8s %8s\n", n, ns_per,
+      std::printf("%9zu %10.1f %10.3f %10.1f %8.3f %8.2f %8.2f %7zu %8s %8s %9s\n", n, ns_per,
                   r.rate_median / 1e6, cpu_ns, r.events_per_collision, r.wall, r.setup,
-                  r.bytes_per_disk, rel, rel_cpu);
+                  r.bytes_per_disk, rel, rel_cpu, r.prefetch);
       std::fflush(stdout);
     }
   }

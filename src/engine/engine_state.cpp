@@ -71,7 +71,7 @@ void Simulation::load_state(const EngineState& s) {
   counters_ = s.counters;
   profile_ = {};
   events_total_ = s.events_total;
-  ahead_ = ahead2_ = -1;
+  ahead_ = ahead2_ = ahead3_ = -1;
   // The canonical rebuild. The saved order is already the cell order of this grid, so the
   // re-sort inside is the identity; anything else means the state was not canonical.
   if (s.grid_bin > 0)

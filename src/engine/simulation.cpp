@@ -24,11 +24,13 @@ constexpr double kRebaseAfter = 16.0;
 // Spatial re-sort of the internal disk order every this many events per disk.
 constexpr std::uint64_t kResortEventsPerDisk = 32;
 
-// Systems this large (beyond the last-level cache) prefetch the coming events' data.
-constexpr std::size_t kDeepPrefetchDisks = 20000;
-
 inline void prefetch(const void* p) {
   __builtin_prefetch(p, 1, 3);
+}
+
+// Seconds on the steady clock (any origin), for the prefetch tuner.
+double clock_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 }  // namespace
 
@@ -53,7 +55,7 @@ Simulation::Simulation(std::vector<Disk> disks, double diameter, const Boundarie
     orig_[k] = static_cast<std::int32_t>(k);
   }
   kernel_ = default_pair_kernel();
-  deep_prefetch_ = n >= kDeepPrefetchDisks;
+  set_prefetch(default_prefetch());
   wall_faces_ = (box_.periodic_x ? 0u : 3u) | (box_.periodic_y ? 0u : 12u);
   if (std::holds_alternative<TcRestitution>(rule_)) last_collision_.assign(n, -kNever);
   regrid_uniform();
@@ -81,6 +83,29 @@ PairKernel Simulation::default_pair_kernel() {
 PairKernel Simulation::set_pair_kernel(PairKernel k) {
   kernel_ = std::min(k, widest_pair_kernel());
   return kernel_;
+}
+
+Prefetch Simulation::default_prefetch() {
+  if (const char* env = std::getenv("HARDSHOCK_PREFETCH")) {
+    const std::string_view v(env);
+    if (v == "near") return Prefetch::kNear;
+    if (v == "light") return Prefetch::kLight;
+    if (v == "deep") return Prefetch::kDeep;
+  }
+  return Prefetch::kAuto;
+}
+
+void Simulation::set_prefetch(Prefetch p, const PrefetchTuner::Spans& spans) {
+  prefetch_ = p;
+  tuner_ = PrefetchTuner(spans);
+  depth_ = p == Prefetch::kAuto ? tuner_.depth() : p;
+  tune_mark_ = p == Prefetch::kAuto ? events_total_ + tuner_.span_events() : ~std::uint64_t{0};
+}
+
+void Simulation::tune_prefetch() {
+  tuner_.end_span(clock_seconds());
+  depth_ = tuner_.depth();
+  tune_mark_ = events_total_ + tuner_.span_events();
 }
 
 // ---------------------------------------------------------------- neighbour grid ----------
@@ -907,6 +932,10 @@ void Simulation::execute_crossing(std::int32_t i, int face) {
 
 template <class Rule>
 void Simulation::loop(const Rule& rule, double t_end, std::span<SystemEvent* const> sys) {
+  // The prefetch tuner counts the time of particle events only: not the caller's time between
+  // runs, not system events, not re-sorts.
+  const bool tuning = prefetch_ == Prefetch::kAuto;
+  if (tuning) tuner_.resume(clock_seconds());
   for (;;) {
     double t_sys = kNever;
     SystemEvent* next_sys = nullptr;
@@ -928,18 +957,21 @@ void Simulation::loop(const Rule& rule, double t_end, std::span<SystemEvent* con
         if (i < 0) break;
         const double t = queue_.time(i);
         if (t > t_rebase) break;
-        if (deep_prefetch_) {
-          // Large systems live beyond the cache: fetch ahead what the coming events will touch.
-          // The walk through the buckets ahead yields events a few pops away: their records
-          // now, their neighbourhoods at the next event (once the records have arrived).
+        if (depth_ != Prefetch::kNear) {
+          // Systems beyond the cache: fetch ahead what the coming events will touch. The walk
+          // through the buckets ahead yields events a few pops away: their records now, their
+          // cell records at the next event (once the records have arrived), and (deep) their
+          // neighbour cells and candidates at the two events after.
           const std::int32_t n2 = queue_.walk_ahead();
           if (n2 >= 0) {
             prefetch(&kin_[n2]);
             prefetch(&ev_[n2]);
             prefetch(queue_.node_address(n2));
           }
-          if (ahead3_ >= 0) prefetch_candidates(ahead3_);
-          if (ahead2_ >= 0) prefetch_neighbourhood(ahead2_);
+          if (depth_ == Prefetch::kDeep) {
+            if (ahead3_ >= 0) prefetch_candidates(ahead3_);
+            if (ahead2_ >= 0) prefetch_neighbourhood(ahead2_);
+          }
           if (ahead_ >= 0) prefetch_cell_record(ahead_);
           ahead3_ = ahead2_;
           ahead2_ = ahead_;
@@ -971,8 +1003,13 @@ void Simulation::loop(const Rule& rule, double t_end, std::span<SystemEvent* con
             queue_.update(i, kNever);
             break;
         }
-        if (++events_total_ >= next_resort_) resort();
+        if (++events_total_ >= next_resort_) {
+          if (tuning) tuner_.pause(clock_seconds());
+          resort();
+          if (tuning) tuner_.resume(clock_seconds());
+        }
         if (stamp_ >= stamp_refresh_) refresh_stamps();
+        if (events_total_ >= tune_mark_) tune_prefetch();
       }
       if (t_rebase >= t_stop_local) break;
       const double t = queue_.top_time();
@@ -985,17 +1022,20 @@ void Simulation::loop(const Rule& rule, double t_end, std::span<SystemEvent* con
     // line on a terminal, or --check, would otherwise change the run). Rebases happen only at
     // the kRebaseAfter marks above, which depend on the particle events alone.
     if (t_end <= t_sys) {
+      if (tuning) tuner_.pause(clock_seconds());
       now_ = t_end - origin_;
       sync();
       return;
     }
     now_ = t_sys - origin_;
-    const auto sys_start = std::chrono::steady_clock::now();
+    const double sys_start = clock_seconds();
+    if (tuning) tuner_.pause(sys_start);
     sync();
     next_sys->execute(*this);
     ++profile_.system_events;
-    profile_.system_seconds +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - sys_start).count();
+    const double sys_end = clock_seconds();
+    profile_.system_seconds += sys_end - sys_start;
+    if (tuning) tuner_.resume(sys_end);
   }
 }
 

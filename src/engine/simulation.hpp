@@ -16,9 +16,10 @@
 // approaching hit skips the square root and division), candidates are gathered
 // from fixed-capacity cell slot blocks, the per-disk state is two 32-byte records, disks are
 // renumbered in cell order every 32 events per disk (callers always see their own order), and
-// large systems prefetch the coming events' data in four stages (records; the cell record and
-// the partner's bookkeeping; cells; candidates). A crowded cell spills beyond its slot block
-// into a short side list rather than growing every block.
+// the loop prefetches the coming events' data up to four stages ahead (records; the cell record
+// and the partner's bookkeeping; cells; candidates), as deep as pays on this machine: timed
+// trials on the run itself pick the depth (engine/prefetch_tuner.hpp). A crowded cell spills
+// beyond its slot block into a short side list rather than growing every block.
 //
 // Units: lengths lambda1, speeds u_rms1, times tau1, unit mass.
 #include <algorithm>
@@ -32,6 +33,7 @@
 #include "engine/cell_grid.hpp"
 #include "engine/event_queue.hpp"
 #include "engine/huge_pages.hpp"
+#include "engine/prefetch_tuner.hpp"
 #include "physics/collision_rules.hpp"
 
 namespace hardshock {
@@ -206,6 +208,18 @@ class Simulation {
   /// The widest, capped by HARDSHOCK_PAIR_KERNEL: what a new Simulation uses.
   static PairKernel default_pair_kernel();
 
+  /// How far ahead the event loop prefetches (engine/prefetch_tuner.hpp). kAuto, the default,
+  /// times the depths in turn on the run's own events and runs the fastest; the environment's
+  /// HARDSHOCK_PREFETCH=near|light|deep|auto sets the default, for A/B timings. Prefetching
+  /// never changes a run (tested), whatever depth runs when. `spans` sets kAuto's trial and
+  /// epoch lengths (tests use short ones).
+  void set_prefetch(Prefetch p, const PrefetchTuner::Spans& spans = {});
+  Prefetch prefetch_setting() const { return prefetch_; }
+  Prefetch prefetch_depth() const { return depth_; }  ///< the depth in use now
+  const PrefetchTuner& prefetch_tuner() const { return tuner_; }
+  /// kAuto, or what HARDSHOCK_PREFETCH says: what a new Simulation uses.
+  static Prefetch default_prefetch();
+
   /// Inelastic collapse guard: stop if a single disk takes part in more than this many
   /// collisions within one mean event interval (0 = off).
   struct CollapseError : std::runtime_error {
@@ -306,10 +320,14 @@ class Simulation {
   double occupancy_;
   unsigned wall_faces_ = 0;                    // bit f: face f of the box is a wall (not periodic)
   PairKernel kernel_ = PairKernel::kBaseline;  // the pair kernel's vector width
-  bool deep_prefetch_ = false;  // prefetch two events ahead (systems far beyond the cache)
-  std::int32_t ahead_ = -1;     // disk whose records were prefetched at the previous event
-  std::int32_t ahead2_ = -1;    // disk whose cell record was prefetched at the previous event
-  std::int32_t ahead3_ = -1;    // disk whose neighbour cells were prefetched at the previous event
+  Prefetch prefetch_ = Prefetch::kAuto;        // the setting
+  Prefetch depth_ = Prefetch::kNear;           // the depth the loop runs now
+  PrefetchTuner tuner_;                        // kAuto: the trials and the winner
+  std::uint64_t tune_mark_ = ~std::uint64_t{0};  // events_total_ at the end of the tuner's span
+  void tune_prefetch();
+  std::int32_t ahead_ = -1;   // disk whose records were prefetched at the previous event
+  std::int32_t ahead2_ = -1;  // disk whose cell record was prefetched at the previous event
+  std::int32_t ahead3_ = -1;  // disk whose neighbour cells were prefetched at the previous event
   CellGrid grid_;
   CalendarQueue queue_;
   EngineCounters counters_;

@@ -560,6 +560,43 @@ TEST(Determinism, SameSeedGivesIdenticalDisks) {
   EXPECT_TRUE(any_diff) << "a different seed gave the same state";
 }
 
+namespace {
+
+// What a run did, for bit-for-bit comparisons: every impact, the event count, the end state.
+struct RunRecord {
+  Recorder rec;
+  std::uint64_t events = 0;
+  std::vector<Disk> final_state;
+};
+
+// Runs sim to t_end, recording.
+RunRecord record_run(Simulation& sim, double t_end) {
+  RunRecord r;
+  sim.set_observer(&r.rec);
+  sim.run_until(t_end);
+  sim.set_observer(nullptr);
+  r.events = sim.counters().events;
+  r.final_state = sim.disks();
+  return r;
+}
+
+void expect_same_run(const RunRecord& ref, const RunRecord& other) {
+  ASSERT_EQ(other.rec.impacts.size(), ref.rec.impacts.size());
+  EXPECT_EQ(other.events, ref.events);
+  for (std::size_t m = 0; m < ref.rec.impacts.size(); ++m) {
+    const PairImpact &p = ref.rec.impacts[m], &q = other.rec.impacts[m];
+    ASSERT_TRUE(p.time == q.time && p.i == q.i && p.j == q.j && p.gn == q.gn)
+        << "impact " << m << ": reference t = " << p.time << " (" << p.i << ", " << p.j
+        << "), other t = " << q.time << " (" << q.i << ", " << q.j << ")";
+  }
+  for (std::size_t i = 0; i < ref.final_state.size(); ++i) {
+    ASSERT_EQ(other.final_state[i].x, ref.final_state[i].x) << "disk " << i;
+    ASSERT_EQ(other.final_state[i].vy, ref.final_state[i].vy) << "disk " << i;
+  }
+}
+
+}  // namespace
+
 // Every pair-test kernel (SSE2, 4-lane AVX2, 8-lane AVX-512) does the same IEEE operations per
 // pair, so the choice must never change a run: the same impacts at the same times, the same
 // final state, bit for bit. Dense periodic gas: full scans of ~8 candidates (both vector groups
@@ -569,34 +606,49 @@ TEST(Determinism, EveryPairKernelGivesTheSameRun) {
   if (widest == PairKernel::kBaseline) GTEST_SKIP() << "this CPU has only the baseline kernel";
   for (const bool periodic_box : {true, false}) {
     const Config cfg = gas_config(3000, 0.5, periodic_box);
-    std::vector<Recorder> rec(3);
-    std::vector<std::vector<Disk>> final_state(3);
-    std::vector<std::uint64_t> events(3);
+    std::vector<RunRecord> runs;
     for (int k = 0; k <= static_cast<int>(widest); ++k) {
       auto sim = make_simulation(cfg, 21);
       ASSERT_EQ(sim->set_pair_kernel(static_cast<PairKernel>(k)), static_cast<PairKernel>(k));
       sim->regrid_uniform();  // every prediction made again with this kernel
-      sim->set_observer(&rec[k]);
-      sim->run_until(40.0);
-      final_state[k] = sim->disks();
-      events[k] = sim->counters().events;
-      ASSERT_GT(rec[k].impacts.size(), 20000u);
+      runs.push_back(record_run(*sim, 40.0));
+      ASSERT_GT(runs.back().rec.impacts.size(), 20000u);
     }
     for (int k = 1; k <= static_cast<int>(widest); ++k) {
       SCOPED_TRACE("kernel " + std::to_string(k) + " against the baseline, periodic " +
                    std::to_string(periodic_box));
-      ASSERT_EQ(rec[k].impacts.size(), rec[0].impacts.size());
-      EXPECT_EQ(events[k], events[0]);
-      for (std::size_t m = 0; m < rec[0].impacts.size(); ++m) {
-        const PairImpact &p = rec[0].impacts[m], &q = rec[k].impacts[m];
-        ASSERT_TRUE(p.time == q.time && p.i == q.i && p.j == q.j && p.gn == q.gn)
-            << "impact " << m << ": baseline t = " << p.time << " (" << p.i << ", " << p.j
-            << "), kernel t = " << q.time << " (" << q.i << ", " << q.j << ")";
+      expect_same_run(runs[0], runs[k]);
+    }
+  }
+}
+
+// Prefetching only moves data towards the core: no depth, and no switching between depths in
+// the middle of a run (the tuner's trials, shortened here so that they switch hundreds of
+// times), may change a run. Deep prefetch walks the calendar's buckets ahead, a walled box adds
+// wall events, and the periodic box the shifted images.
+TEST(Determinism, EveryPrefetchDepthGivesTheSameRun) {
+  const Prefetch depths[] = {Prefetch::kNear, Prefetch::kLight, Prefetch::kDeep, Prefetch::kAuto};
+  for (const bool periodic_box : {true, false}) {
+    const Config cfg = gas_config(3000, 0.3, periodic_box);
+    std::vector<RunRecord> runs;
+    for (const Prefetch depth : depths) {
+      auto sim = make_simulation(cfg, 23);
+      sim->set_prefetch(depth, {.trial = 64, .min_epoch = 256, .max_epoch = 1024});
+      ASSERT_EQ(sim->prefetch_setting(), depth);
+      runs.push_back(record_run(*sim, 20.0));
+      ASSERT_GT(runs.back().rec.impacts.size(), 20000u);
+      if (depth == Prefetch::kAuto) {
+        // The trials are counted in events, so how many rounds ran is known.
+        EXPECT_GE(sim->prefetch_tuner().rounds(), runs.back().events / (3 * 64 + 1024));
+      } else {
+        EXPECT_EQ(sim->prefetch_depth(), depth);
+        EXPECT_EQ(sim->prefetch_tuner().rounds(), 0u);
       }
-      for (std::size_t i = 0; i < final_state[0].size(); ++i) {
-        ASSERT_EQ(final_state[k][i].x, final_state[0][i].x) << "disk " << i;
-        ASSERT_EQ(final_state[k][i].vy, final_state[0][i].vy) << "disk " << i;
-      }
+    }
+    for (std::size_t k = 1; k < runs.size(); ++k) {
+      SCOPED_TRACE("prefetch " + std::to_string(k) + " against near, periodic " +
+                   std::to_string(periodic_box));
+      expect_same_run(runs[0], runs[k]);
     }
   }
 }
