@@ -2,10 +2,18 @@
 # Byte identity of two hardshock binaries (issue 13: a refactoring keeps every output).
 #
 #   scripts/byte_identity.sh BIN_A BIN_B [WORKDIR]
-#   scripts/byte_identity.sh --compare DIR_A DIR_B
+#   scripts/byte_identity.sh --compare [--common] DIR_A DIR_B
 #
 # The second form runs nothing: it compares two existing trees of outputs the same way, e.g. the
 # committed paper/results against those of a FULL rerun (`RESULTS=DIR paper/run_paper.sh`).
+# With --common it compares only what both files hold, for trees made by builds that write
+# different sets of keys (a newer build adds summary keys, datasets, config tables): every JSON
+# value at a key path both have, every HDF5 dataset and attribute both have, every CSV column
+# both have (by name), each to the bit, but for provenance and wall clock as below; a file is
+# then "identical (common values: C compared, K only in one)" or DIFFERENT, with the first
+# differing path. The resolved config (config.toml, and the HDF5 root attribute `config`) is
+# compared key by key the same way, and its hash (`config_hash`), which changes with every key
+# a build adds, is left out. A file only one tree has is still DIFFERENT.
 #
 # Runs with each binary, in WORKDIR/a and WORKDIR/b (default: a fresh directory under /tmp), the
 # same small runs (each a few seconds): a shock ensemble (2 realizations, with the shock
@@ -21,7 +29,7 @@
 # What legitimately differs between two builds is the provenance (io/provenance.*): the git
 # commit and dirty flag of the build in summary.json ("provenance": commit, dirty, and the UTC
 # "date"; compare.json: the commit of run_a and run_b), in the HDF5 root attributes
-# (hardshock_commit, hardshock_dirty; H5MD files: commit and dirty of /h5md/creator) and in
+# (hardshock_commit, hardshock_dirty; reduced.h5: reduced_by, the reducing build's version line; H5MD files: commit and dirty of /h5md/creator) and in
 # sweep.csv's header line; and the wall-clock keys of summary.json (wall_seconds*,
 # *_per_second*, sampling_fraction*: scenario/summary_stats.hpp kWallClockScalars). Those are left out of the comparison (and only those): a file equal to the
 # byte is "identical"; a file equal but for them (HDF5: every dataset and attribute to the bit,
@@ -29,10 +37,15 @@
 set -euo pipefail
 
 usage() {
-  echo "usage: scripts/byte_identity.sh BIN_A BIN_B [WORKDIR] | --compare DIR_A DIR_B" >&2
+  echo "usage: scripts/byte_identity.sh BIN_A BIN_B [WORKDIR] | --compare [--common] DIR_A DIR_B" >&2
   exit 2
 }
 COMPARE=0
+COMMON=0
+if [[ ${1:-} == --compare && ${2:-} == --common ]]; then
+  COMMON=1
+  set -- --compare "${@:3}"
+fi
 if [[ ${1:-} == --compare ]]; then
   [[ $# -eq 3 && -d $2 && -d $3 ]] || usage
   COMPARE=1
@@ -107,15 +120,15 @@ if [[ $COMPARE == 0 ]]; then
   A_ROOT=$WORK/a
   B_ROOT=$WORK/b
 fi
-"$PY" - "$A_ROOT" "$B_ROOT" <<'EOF'
-import json, os, sys
+"$PY" - "$A_ROOT" "$B_ROOT" "$COMMON" <<'EOF'
+import json, os, sys, tomllib
 
 import h5py
 import numpy as np
 
-a_root, b_root = sys.argv[1], sys.argv[2]
+a_root, b_root, common = sys.argv[1], sys.argv[2], sys.argv[3] == "1"
 # The provenance of the build and the wall clock: the only fields that may differ.
-H5_ROOT_ATTRS = {"hardshock_commit", "hardshock_dirty"}
+H5_ROOT_ATTRS = {"hardshock_commit", "hardshock_dirty", "reduced_by"}
 H5MD_CREATOR_ATTRS = {"commit", "dirty"}  # snapshots.h5 (H5MD): /h5md/creator
 JSON_PROVENANCE = {"commit", "dirty", "date"}
 
@@ -206,6 +219,99 @@ def csv_equal(pa, pb):
     return True
 
 
+def toml_text(v):
+    return tomllib.loads(v.decode() if isinstance(v, bytes) else str(v))
+
+
+def without_config_hash(v):
+    if isinstance(v, dict):
+        return {k: without_config_hash(x) for k, x in v.items() if k != "config_hash"}
+    if isinstance(v, list):
+        return [without_config_hash(x) for x in v]
+    return v
+
+
+class Common:
+    """--common: what both files hold, compared; what only one holds, counted."""
+
+    def __init__(self):
+        self.compared = 0
+        self.only = 0
+        self.first_diff = None
+
+    def diff(self, path):
+        if self.first_diff is None:
+            self.first_diff = path
+
+    def json(self, x, y, path):
+        if isinstance(x, dict) and isinstance(y, dict):
+            for k in sorted(set(x) | set(y)):
+                if k not in x or k not in y:
+                    self.only += 1
+                elif not is_wall_clock(k):
+                    self.json(x[k], y[k], f"{path}/{k}")
+        elif isinstance(x, list) and isinstance(y, list) and len(x) == len(y):
+            for i, (p, q) in enumerate(zip(x, y)):
+                self.json(p, q, f"{path}[{i}]")
+        else:
+            self.compared += 1
+            if json.dumps(x) != json.dumps(y):
+                self.diff(path)
+
+    def attrs(self, x, y, fx, fy, path, skip=()):
+        for k in sorted((set(x.keys()) | set(y.keys())) - set(skip)):
+            if k not in x or k not in y:
+                self.only += 1
+                continue
+            if path == "/" and k == "config":  # the resolved config, key by key
+                self.json(toml_text(x[k]), toml_text(y[k]), "/@config")
+                continue
+            self.compared += 1
+            if value_bytes(x[k], fx) != value_bytes(y[k], fy):
+                self.diff(f"{path}@{k}")
+
+    def h5(self, pa, pb):
+        with h5py.File(pa, "r") as fa, h5py.File(pb, "r") as fb:
+            self.attrs(fa.attrs, fb.attrs, fa, fb, "/", H5_ROOT_ATTRS | {"config_hash"})
+            names_a, names_b = [], []
+            fa.visit(names_a.append)
+            fb.visit(names_b.append)
+            self.only += len(set(names_a) ^ set(names_b))
+            for n in sorted(set(names_a) & set(names_b)):
+                oa, ob = fa[n], fb[n]
+                if type(oa) is not type(ob):
+                    self.compared += 1
+                    self.diff(n)
+                    continue
+                skip = H5MD_CREATOR_ATTRS if n == "h5md/creator" else ()
+                self.attrs(oa.attrs, ob.attrs, fa, fb, n, skip)
+                if isinstance(oa, h5py.Dataset):
+                    self.compared += 1
+                    if (oa.dtype != ob.dtype or oa.shape != ob.shape or
+                            value_bytes(oa[()], fa) != value_bytes(ob[()], fb)):
+                        self.diff(n)
+
+    def csv(self, pa, pb):
+        def table(p):  # the header row (after the "# hardshock ..." line) and the rows
+            rows = [r for r in open(p).read().splitlines() if not r.startswith("#")]
+            return rows[0].split(","), [r.split(",") for r in rows[1:]]
+
+        (ha, ra), (hb, rb) = table(pa), table(pb)
+        if len(ra) != len(rb):
+            self.compared += 1
+            self.diff("rows")
+            return
+        self.only += len(set(ha) ^ set(hb))
+        for c in ha:
+            if c not in hb or is_wall_clock(c):
+                continue
+            i, j = ha.index(c), hb.index(c)
+            for k, (x, y) in enumerate(zip(ra, rb)):
+                self.compared += 1
+                if x[i] != y[j]:
+                    self.diff(f"{c}[{k}]")
+
+
 def files(root):
     out = []
     for d, _, fs in os.walk(root):
@@ -224,6 +330,24 @@ for rel in sorted(set(fa) | set(fb)):
         continue
     if open(pa, "rb").read() == open(pb, "rb").read():
         print(f"identical  {rel}")
+        continue
+    if common:
+        c = Common()
+        if rel.endswith(".h5"):
+            c.h5(pa, pb)
+        elif rel.endswith(".json"):
+            c.json(*(without_config_hash(strip_json(json.load(open(p)))) for p in (pa, pb)), "")
+        elif rel.endswith(".toml"):
+            c.json(tomllib.load(open(pa, "rb")), tomllib.load(open(pb, "rb")), "")
+        elif rel.endswith(".csv"):
+            c.csv(pa, pb)
+        else:
+            c.compared, c.first_diff = 1, "(not a JSON, CSV or HDF5 file)"
+        if c.first_diff is None:
+            print(f"identical  {rel} (common values: {c.compared} compared, {c.only} only in one)")
+        else:
+            print(f"DIFFERENT  {rel} (first at {c.first_diff}; {c.compared} compared)")
+            bad += 1
         continue
     if rel.endswith(".h5"):
         same = h5_equal(pa, pb)
