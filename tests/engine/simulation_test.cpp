@@ -37,16 +37,11 @@ struct Recorder : CollisionObserver {
 };
 
 Boundaries walls(double lx, double ly) {
-  Boundaries b;
-  b.lx = lx;
-  b.ly = ly;
-  return b;
+  return {.lx = lx, .ly = ly};
 }
 
 Boundaries periodic(double lx, double ly) {
-  Boundaries b = walls(lx, ly);
-  b.periodic_x = b.periodic_y = true;
-  return b;
+  return {.lx = lx, .ly = ly, .periodic_x = true, .periodic_y = true};
 }
 
 // Cell occupancies that give one big cell and a fine grid (cells ~ 1.4 d) for the 2-disk tests.

@@ -62,10 +62,7 @@ TEST(ProgressLine, AfterTheCountersRestartTheRateIsOfTheCollisionsSinceThePrevio
   // since the start (the old rate) are about a tenth of that.
   const SystemGeometry g = make_geometry(2000, 0.1, 1.0);
   Rng rng(11);
-  Boundaries box;
-  box.lx = g.lx;
-  box.ly = g.ly;
-  box.periodic_x = box.periodic_y = true;
+  const Boundaries box{.lx = g.lx, .ly = g.ly, .periodic_x = true, .periodic_y = true};
   Simulation sim(lattice_start(g, rng), g.diameter, box, ElasticRule{});
   ProgressBoard& board = ProgressBoard::instance();
   board.start(1);

@@ -130,10 +130,7 @@ TEST(TransverseExcessVariance, EquilibriumHardDiskFluidIsZeroOnceS0Corrects) {
   const double eta = 0.25;
   const SystemGeometry g = make_geometry(kN, eta, 1.0);
   Rng rng(8);
-  Boundaries b;
-  b.lx = g.lx;
-  b.ly = g.ly;
-  b.periodic_x = b.periodic_y = true;
+  const Boundaries b{.lx = g.lx, .ly = g.ly, .periodic_x = true, .periodic_y = true};
   Simulation sim(lattice_start(g, rng), g.diameter, b, ElasticRule{});
   const double cell = g.lx / kSide;  // strips and cells of the same size
   ASSERT_NEAR(cell / g.diameter, 12.8, 0.1);

@@ -218,11 +218,7 @@ std::vector<Disk> row_of_ten(bool squeeze) {
   return d;
 }
 Boundaries open_box() {
-  Boundaries b;
-  b.lx = 30.0;
-  b.ly = 20.0;
-  b.periodic_x = b.periodic_y = true;
-  return b;
+  return {.lx = 30.0, .ly = 20.0, .periodic_x = true, .periodic_y = true};
 }
 }  // namespace
 
