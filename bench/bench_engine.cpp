@@ -48,8 +48,9 @@ struct Result {
   std::size_t bytes_per_disk = 0;
   std::size_t audit = 0;
   double energy_drift = 0;
-  // The prefetch depth in use at the end (the tuner's last winner under the default, auto).
-  const char* prefetch = "";
+  // The prefetch depth: the tuner's last winner under the default, auto (with its rounds of
+  // trials), else the depth fixed by HARDSHOCK_PREFETCH.
+  std::string prefetch;
 };
 
 const char* prefetch_name(Prefetch p) {
@@ -117,7 +118,11 @@ Result run_one(std::size_t n, double eta, double occupancy, std::uint64_t collis
   r.bytes_per_disk = sim.bytes_per_disk();
   r.energy_drift = std::abs(sim.kinetic_energy() - e0) / e0;
   if (do_audit) r.audit = sim.audit();
-  r.prefetch = prefetch_name(sim.prefetch_depth());
+  if (sim.prefetch_setting() == Prefetch::kAuto)
+    r.prefetch = std::string(prefetch_name(sim.prefetch_tuner().winner())) + "/" +
+                 std::to_string(sim.prefetch_tuner().rounds());
+  else
+    r.prefetch = prefetch_name(sim.prefetch_depth());
   return r;
 }
 
@@ -180,10 +185,12 @@ int main(int argc, char** argv) {
       for (int c = 0; c < CPU_SETSIZE; ++c)
         if (CPU_ISSET(c, &set)) allowed += (allowed.empty() ? "" : ",") + std::to_string(c);
     const char* names[] = {"baseline (SSE2)", "AVX2", "AVX-512F"};
+    const bool tuned = Simulation::default_prefetch() == Prefetch::kAuto;
     std::printf("cpus allowed: %s (started on %d); pair kernel: %s; prefetch: %s\n",
                 allowed.c_str(), sched_getcpu(),
                 names[static_cast<int>(Simulation::default_pair_kernel())],
-                prefetch_name(Simulation::default_prefetch()));
+                tuned ? "auto (below: the tuner's last winner/its rounds of trials)"
+                      : prefetch_name(Simulation::default_prefetch()));
   }
 
   bool ok = true;
@@ -196,7 +203,7 @@ int main(int argc, char** argv) {
         single_n, single_eta, r.rate_median / 1e6, r.rate_best / 1e6, r.rate_cpu / 1e6,
         r.events_per_collision, r.crossings_per_collision, r.repredicted_crossings_per_collision,
         r.stale_per_collision, r.other_per_collision, r.pair_tests_per_collision, r.wall, r.setup,
-        r.bytes_per_disk, r.audit, r.energy_drift, r.prefetch);
+        r.bytes_per_disk, r.audit, r.energy_drift, r.prefetch.c_str());
     return r.audit == 0 ? 0 : 1;
   }
   if (table) {
@@ -220,7 +227,8 @@ int main(int argc, char** argv) {
           etas[k], r.rate_median / 1e6, r.rate_best / 1e6, r.rate_cpu / 1e6, targets[k] / 1e6,
           r.events_per_collision, r.crossings_per_collision, r.repredicted_crossings_per_collision,
           r.stale_per_collision, r.pair_tests_per_collision, r.wall, r.bytes_per_disk, r.audit,
-          r.energy_drift, r.prefetch, r.rate_median >= targets[k] ? "" : "  (below target)");
+          r.energy_drift, r.prefetch.c_str(),
+          r.rate_median >= targets[k] ? "" : "  (below target)");
       ok = ok && r.audit == 0;
       std::fflush(stdout);
     }
@@ -248,7 +256,7 @@ int main(int argc, char** argv) {
       }
       std::printf("%9zu %10.1f %10.3f %10.1f %8.3f %8.2f %8.2f %7zu %8s %8s %9s\n", n, ns_per,
                   r.rate_median / 1e6, cpu_ns, r.events_per_collision, r.wall, r.setup,
-                  r.bytes_per_disk, rel, rel_cpu, r.prefetch);
+                  r.bytes_per_disk, rel, rel_cpu, r.prefetch.c_str());
       std::fflush(stdout);
     }
   }

@@ -72,6 +72,7 @@ void Simulation::load_state(const EngineState& s) {
   profile_ = {};
   events_total_ = s.events_total;
   ahead_ = ahead2_ = ahead3_ = -1;
+  set_prefetch(prefetch_, tuner_.spans());  // the tuner starts over at the restored event count
   // The canonical rebuild. The saved order is already the cell order of this grid, so the
   // re-sort inside is the identity; anything else means the state was not canonical.
   if (s.grid_bin > 0)

@@ -64,6 +64,11 @@ class CalendarQueue {
   /// walk is only a hint: lists change under it, so it may wander, but it never dereferences
   /// anything but valid ids.
   std::int32_t walk_ahead();
+  /// Starts the walk over from the bucket after the current block.
+  void restart_walk() {
+    walk_bucket_ = current_;
+    walk_id_ = -1;
+  }
   std::int32_t runner_up() const {
     // Branch-free: the top itself when there is no runner-up (a harmless hint).
     const std::size_t n = cur_.size();

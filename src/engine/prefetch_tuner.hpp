@@ -4,12 +4,12 @@
 // Prefetching never changes a run: it only moves data towards the core, so the depth may depend
 // on the machine. What pays depends on where the working set lives. A system inside the
 // last-level cache loses time to the prefetch instructions and to the records they must read to
-// find their addresses: at N = 32,400 the deep pipeline ran 25-35% slower than none. A system in
-// DRAM gains from it: at N = 10^6 it ran 70% faster. The crossover lies where the host's cache
-// ends (between N = 1.5e5 and 2e5 disks at eta 0.1 on the 2026-12-23 host), and a VM may report
-// that cache wrongly (the same host says 508 MiB of L3), so the engine measures instead: it times
-// each depth in turn on a short span of its own events, runs the fastest for an epoch, then
-// tries again; the epoch doubles while the same depth keeps winning.
+// find their addresses: at N = 32,400 the deep pipeline ran 25-35% slower than the near one
+// (bench_engine, eta 0.012-0.4). A system in DRAM gains from it: at N = 10^6 it ran 70% faster. The
+// crossover lies where the host's cache ends (between N = 1.5e5 and 2e5 disks at eta 0.1 on the
+// 2026-12-23 host), and a VM may report that cache wrongly (the same host says 508 MiB of L3), so
+// the engine measures instead: it times each depth in turn on a short span of its own events, runs
+// the fastest for an epoch, then tries again; the epoch doubles while the same depth keeps winning.
 //
 // The tuner is a pure state machine over event counts and the clock readings it is given (no
 // clock of its own), so it is tested with made-up timings.
@@ -22,8 +22,8 @@ namespace hardshock {
 /// Prefetch depth of the event loop.
 enum class Prefetch : std::uint8_t {
   kNear = 0,   ///< the next event's records only
-  kLight = 1,  ///< also a walk through the buckets ahead: the records and the cell record of an
-               ///< event a few pops away, and the neighbour cells of the next event
+  kLight = 1,  ///< instead, a walk through the buckets ahead: the records and the cell record
+               ///< of an event a few pops away, and the neighbour cells of the next event
   kDeep = 2,   ///< also the neighbour cells and the candidates of those events further ahead
   kAuto = 3,   ///< timed trials pick one of the three, over and over (the default)
 };
@@ -48,6 +48,7 @@ class PrefetchTuner {
   std::uint64_t rounds() const { return rounds_; }
   Prefetch winner() const { return winner_; }
   std::uint64_t epoch() const { return epoch_; }
+  const Spans& spans() const { return spans_; }
   /// Seconds each depth took over its last trial (0 before its first).
   const std::array<double, kDepths>& trial_seconds() const { return seconds_; }
 

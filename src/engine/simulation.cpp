@@ -104,7 +104,14 @@ void Simulation::set_prefetch(Prefetch p, const PrefetchTuner::Spans& spans) {
 
 void Simulation::tune_prefetch() {
   tuner_.end_span(clock_seconds());
-  depth_ = tuner_.depth();
+  const Prefetch next = tuner_.depth();
+  if (next != depth_) {
+    // A fresh pipeline for the new depth: the walk and the ids it left behind may be far from
+    // the coming events after an epoch at another depth.
+    ahead_ = ahead2_ = ahead3_ = -1;
+    queue_.restart_walk();
+  }
+  depth_ = next;
   tune_mark_ = events_total_ + tuner_.span_events();
 }
 
@@ -933,9 +940,14 @@ void Simulation::execute_crossing(std::int32_t i, int face) {
 template <class Rule>
 void Simulation::loop(const Rule& rule, double t_end, std::span<SystemEvent* const> sys) {
   // The prefetch tuner counts the time of particle events only: not the caller's time between
-  // runs, not system events, not re-sorts.
-  const bool tuning = prefetch_ == Prefetch::kAuto;
-  if (tuning) tuner_.resume(clock_seconds());
+  // runs, not system events, not the O(N) upkeep (re-sorts, rebases, stamp refreshes). Whether
+  // it tunes is read afresh each time (a system event may call set_prefetch).
+  auto untimed = [this](auto&& work) {
+    if (prefetch_ == Prefetch::kAuto) tuner_.pause(clock_seconds());
+    work();
+    if (prefetch_ == Prefetch::kAuto) tuner_.resume(clock_seconds());
+  };
+  if (prefetch_ == Prefetch::kAuto) tuner_.resume(clock_seconds());
   for (;;) {
     double t_sys = kNever;
     SystemEvent* next_sys = nullptr;
@@ -958,10 +970,10 @@ void Simulation::loop(const Rule& rule, double t_end, std::span<SystemEvent* con
         const double t = queue_.time(i);
         if (t > t_rebase) break;
         if (depth_ != Prefetch::kNear) {
-          // Systems beyond the cache: fetch ahead what the coming events will touch. The walk
-          // through the buckets ahead yields events a few pops away: their records now, their
-          // cell records at the next event (once the records have arrived), and (deep) their
-          // neighbour cells and candidates at the two events after.
+          // Light and deep: fetch ahead what the coming events will touch. The walk through the
+          // buckets ahead yields events a few pops away: their records now, their cell records
+          // at the next event (once the records have arrived), and (deep only) their neighbour
+          // cells and candidates at the two events after; and the next event's neighbour cells.
           const std::int32_t n2 = queue_.walk_ahead();
           if (n2 >= 0) {
             prefetch(&kin_[n2]);
@@ -1003,12 +1015,8 @@ void Simulation::loop(const Rule& rule, double t_end, std::span<SystemEvent* con
             queue_.update(i, kNever);
             break;
         }
-        if (++events_total_ >= next_resort_) {
-          if (tuning) tuner_.pause(clock_seconds());
-          resort();
-          if (tuning) tuner_.resume(clock_seconds());
-        }
-        if (stamp_ >= stamp_refresh_) refresh_stamps();
+        if (++events_total_ >= next_resort_) untimed([this] { resort(); });
+        if (stamp_ >= stamp_refresh_) untimed([this] { refresh_stamps(); });
         if (events_total_ >= tune_mark_) tune_prefetch();
       }
       if (t_rebase >= t_stop_local) break;
@@ -1016,26 +1024,26 @@ void Simulation::loop(const Rule& rule, double t_end, std::span<SystemEvent* con
       if (t > t_stop_local) break;
       // Events remain before the stop, beyond the rebase mark: move the clock origin there.
       now_ = t_rebase;
-      rebase();
+      untimed([this] { rebase(); });
     }
     // No rebase here: where system events fall must never change the dynamics (a progress
     // line on a terminal, or --check, would otherwise change the run). Rebases happen only at
     // the kRebaseAfter marks above, which depend on the particle events alone.
     if (t_end <= t_sys) {
-      if (tuning) tuner_.pause(clock_seconds());
+      if (prefetch_ == Prefetch::kAuto) tuner_.pause(clock_seconds());
       now_ = t_end - origin_;
       sync();
       return;
     }
     now_ = t_sys - origin_;
     const double sys_start = clock_seconds();
-    if (tuning) tuner_.pause(sys_start);
+    if (prefetch_ == Prefetch::kAuto) tuner_.pause(sys_start);
     sync();
     next_sys->execute(*this);
     ++profile_.system_events;
     const double sys_end = clock_seconds();
     profile_.system_seconds += sys_end - sys_start;
-    if (tuning) tuner_.resume(sys_end);
+    if (prefetch_ == Prefetch::kAuto) tuner_.resume(sys_end);
   }
 }
 

@@ -210,7 +210,8 @@ class Simulation {
 
   /// How far ahead the event loop prefetches (engine/prefetch_tuner.hpp). kAuto, the default,
   /// times the depths in turn on the run's own events and runs the fastest; the environment's
-  /// HARDSHOCK_PREFETCH=near|light|deep|auto sets the default, for A/B timings. Prefetching
+  /// HARDSHOCK_PREFETCH=near|light|deep sets the default, for A/B timings (anything else:
+  /// auto). Prefetching
   /// never changes a run (tested), whatever depth runs when. `spans` sets kAuto's trial and
   /// epoch lengths (tests use short ones).
   void set_prefetch(Prefetch p, const PrefetchTuner::Spans& spans = {});
@@ -328,6 +329,7 @@ class Simulation {
   std::int32_t ahead_ = -1;   // disk whose records were prefetched at the previous event
   std::int32_t ahead2_ = -1;  // disk whose cell record was prefetched at the previous event
   std::int32_t ahead3_ = -1;  // disk whose neighbour cells were prefetched at the previous event
+                              // (deep)
   CellGrid grid_;
   CalendarQueue queue_;
   EngineCounters counters_;

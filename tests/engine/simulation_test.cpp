@@ -564,11 +564,22 @@ struct RunRecord {
   std::vector<Disk> final_state;
 };
 
-// Runs sim to t_end, recording.
-RunRecord record_run(Simulation& sim, double t_end) {
+// A system event every `every` tau1 that only looks (every disk synchronised, nothing changed).
+struct Ticker : SystemEvent {
+  double every, next;
+  explicit Ticker(double dt) : every(dt), next(dt) {}
+  double next_time() const override { return next; }
+  void execute(Simulation&) override { next += every; }
+};
+
+// Runs sim to t_end, recording; with a Ticker every tick tau1 if tick > 0.
+RunRecord record_run(Simulation& sim, double t_end, double tick = 0.0) {
   RunRecord r;
   sim.set_observer(&r.rec);
-  sim.run_until(t_end);
+  Ticker ticker(tick > 0 ? tick : Simulation::kNever);
+  SystemEvent* sys[] = {&ticker};
+  sim.run_until(t_end,
+                tick > 0 ? std::span<SystemEvent* const>(sys) : std::span<SystemEvent* const>{});
   sim.set_observer(nullptr);
   r.events = sim.counters().events;
   r.final_state = sim.disks();
@@ -585,8 +596,8 @@ void expect_same_run(const RunRecord& ref, const RunRecord& other) {
         << "), other t = " << q.time << " (" << q.i << ", " << q.j << ")";
   }
   for (std::size_t i = 0; i < ref.final_state.size(); ++i) {
-    ASSERT_EQ(other.final_state[i].x, ref.final_state[i].x) << "disk " << i;
-    ASSERT_EQ(other.final_state[i].vy, ref.final_state[i].vy) << "disk " << i;
+    const Disk &p = ref.final_state[i], &q = other.final_state[i];
+    ASSERT_TRUE(p.x == q.x && p.y == q.y && p.vx == q.vx && p.vy == q.vy) << "disk " << i;
   }
 }
 
@@ -619,8 +630,9 @@ TEST(Determinism, EveryPairKernelGivesTheSameRun) {
 
 // Prefetching only moves data towards the core: no depth, and no switching between depths in
 // the middle of a run (the tuner's trials, shortened here so that they switch hundreds of
-// times), may change a run. Deep prefetch walks the calendar's buckets ahead, a walled box adds
-// wall events, and the periodic box the shifted images.
+// times), may change a run. Light and deep walk the calendar's buckets ahead; the run goes
+// through system events (the tuner pauses), re-sorts and clock rebases; a walled box adds wall
+// events, and the periodic box the shifted images.
 TEST(Determinism, EveryPrefetchDepthGivesTheSameRun) {
   const Prefetch depths[] = {Prefetch::kNear, Prefetch::kLight, Prefetch::kDeep, Prefetch::kAuto};
   for (const bool periodic_box : {true, false}) {
@@ -630,8 +642,10 @@ TEST(Determinism, EveryPrefetchDepthGivesTheSameRun) {
       auto sim = make_simulation(cfg, 23);
       sim->set_prefetch(depth, {.trial = 64, .min_epoch = 256, .max_epoch = 1024});
       ASSERT_EQ(sim->prefetch_setting(), depth);
-      runs.push_back(record_run(*sim, 20.0));
+      runs.push_back(record_run(*sim, 40.0, 0.25));
       ASSERT_GT(runs.back().rec.impacts.size(), 20000u);
+      // At least one re-sort (every 32 events per disk) and two rebases (every 16 tau1).
+      ASSERT_GT(runs.back().events, 32u * 3000u);
       if (depth == Prefetch::kAuto) {
         // The trials are counted in events, so how many rounds ran is known.
         EXPECT_GE(sim->prefetch_tuner().rounds(), runs.back().events / (3 * 64 + 1024));
