@@ -69,6 +69,12 @@ std::int32_t floor_div(std::int32_t a, std::int32_t b) {
   return q;
 }
 
+struct BuildScratch {
+  std::vector<std::uint8_t> repeats;
+  std::vector<std::int32_t> base, img_off;
+  std::vector<Img> imgs;
+};
+
 struct KeyHash {
   std::size_t operator()(const std::vector<std::int64_t>& v) const {
     std::uint64_t h = 1469598103934665603ULL;
@@ -95,11 +101,19 @@ void CellGrid::finish_build() {
   const auto ncols = static_cast<std::int32_t>(columns_.size());
   const double d = geom_.diameter;
 
+  // Scratch kept from build to build (per thread: realizations build grids side by side), so a
+  // regrid does not fault in megabytes of fresh pages each time.
+  thread_local BuildScratch sc;
   // A cell far from the top and bottom rows, in a column whose neighbour columns (two either
   // side) have the same rows, sees exactly what the cell below it sees, one row up: its images are
   // those shifted by one cell and its class is the same. Most cells are such (shock runs regrid
-  // often, and this is most of the cost of a regrid).
-  std::vector<std::uint8_t> repeats(nc, 0);
+  // often, and this is most of the cost of a regrid). Such a repeat cell stores no images of its
+  // own: they are those of base[cell] (the last cell below it that is not a repeat) shifted by
+  // cell - base[cell].
+  std::vector<std::uint8_t>& repeats = sc.repeats;
+  std::vector<std::int32_t>& base = sc.base;
+  repeats.assign(nc, 0);
+  base.resize(nc);
   for (std::int32_t g = 0; g < ncols; ++g) {
     const Column& col = columns_[g];
     auto same_rows = [&](std::int32_t h) {
@@ -112,19 +126,22 @@ void CellGrid::finish_build() {
     // Two columns either side: a face crossing into the next column meets the images of that
     // column's cells, which reach one column further.
     if (!same_rows(g - 2) || !same_rows(g - 1) || !same_rows(g + 1) || !same_rows(g + 2)) continue;
-    for (std::int32_t r = 4; r + 4 < col.ny; ++r) repeats[col.first + r] = 1;
+    for (std::int32_t r = 4; r + 4 < col.ny; ++r) {
+      repeats[col.first + r] = 1;
+      base[col.first + r] = col.first + 3;
+    }
   }
 
-  // Every neighbour image of every cell: rectangles closer than d in that image.
-  std::vector<std::int32_t> img_off(nc + 1, 0);
-  std::vector<Img> imgs;
-  imgs.reserve(static_cast<std::size_t>(nc) * 9);
+  // Every neighbour image of every cell that is not a repeat: rectangles closer than d in that
+  // image.
+  std::vector<std::int32_t>& img_off = sc.img_off;
+  std::vector<Img>& imgs = sc.imgs;
+  img_off.assign(nc + 1, 0);
+  imgs.clear();
   for (std::int32_t cell = 0; cell < nc; ++cell) {
     const std::size_t begin = imgs.size();
     if (repeats[cell]) {
-      for (std::int32_t m = img_off[cell - 1]; m < img_off[cell]; ++m)
-        imgs.push_back({imgs[m].cell + 1, imgs[m].sx, imgs[m].sy});
-      img_off[cell + 1] = static_cast<std::int32_t>(imgs.size());
+      img_off[cell + 1] = static_cast<std::int32_t>(begin);
       continue;
     }
     const Rect a = rect(cell);
@@ -159,6 +176,12 @@ void CellGrid::finish_build() {
                imgs.end());
     img_off[cell + 1] = static_cast<std::int32_t>(imgs.size());
   }
+  // The images of any cell, repeat or not, in order.
+  auto for_images = [&](std::int32_t c, auto&& f) {
+    const std::int32_t b = repeats[c] ? base[c] : c, shift = c - b;
+    for (std::int32_t m = img_off[b]; m < img_off[b + 1]; ++m)
+      f(Img{imgs[m].cell + shift, imgs[m].sx, imgs[m].sy});
+  };
 
   // Per cell: images, per-face fresh images, steps; identical patterns share one class.
   classes_.clear();
@@ -208,9 +231,9 @@ void CellGrid::finish_build() {
         mapped.push_back({imgs[m].cell, imgs[m].sx - wx, imgs[m].sy - wy});
       std::sort(mapped.begin(), mapped.end());
       for (const std::int32_t t : targets)
-        for (std::int32_t m = img_off[t]; m < img_off[t + 1]; ++m)
-          if (!std::binary_search(mapped.begin(), mapped.end(), imgs[m]))
-            fresh[f].push_back(imgs[m]);
+        for_images(t, [&](const Img& m) {
+          if (!std::binary_search(mapped.begin(), mapped.end(), m)) fresh[f].push_back(m);
+        });
       std::sort(fresh[f].begin(), fresh[f].end());
       fresh[f].erase(std::unique(fresh[f].begin(), fresh[f].end()), fresh[f].end());
     }

@@ -139,6 +139,7 @@ void Simulation::regrid_uniform() {
       occupancy_ > 0 ? occupancy_ : CellGrid::auto_occupancy(0.25 * std::numbers::pi * n * sigma2_);
   grid_.build_uniform(g, n > 0 ? std::sqrt(occ / n) : box_.lx);
   rebuilt_bin_ = 0.0;
+  set_wall_reach();
   place_in_grid();
 }
 
@@ -165,6 +166,7 @@ void Simulation::regrid_profile(double bin) {
   CellGrid::choose_layout(g, counts, occupancy_, edges, sizes);
   grid_.build_slabs(g, edges, sizes);
   rebuilt_bin_ = bin;
+  set_wall_reach();
   place_in_grid();
 }
 
@@ -223,12 +225,12 @@ void Simulation::resort() {
 
 // ---------------------------------------------------------------- predictions ----------
 
-void Simulation::wall_time(const Kin& a, double& t, int& face) const {
+void Simulation::wall_time(const Kin& a, unsigned faces, double& t, int& face) const {
   const double r = 0.5 * diameter_;
   const double x = x_at(a), y = y_at(a);
   t = kNever;
   face = -1;
-  if (!box_.periodic_x) {
+  if (faces & 1u) {
     const double w = a.vx - box_.piston_u;  // velocity relative to the piston
     if (w < 0.0) {
       const double gap = x - r - box_.piston_position(now_);
@@ -238,29 +240,44 @@ void Simulation::wall_time(const Kin& a, double& t, int& face) const {
         face = 0;
       }
     }
-    if (a.vx > 0.0) {
-      const double tt = now_ + std::max(0.0, box_.lx - r - x) / a.vx;
-      if (tt < t) {
-        t = tt;
-        face = 1;
-      }
+  }
+  if ((faces & 2u) && a.vx > 0.0) {
+    const double tt = now_ + std::max(0.0, box_.lx - r - x) / a.vx;
+    if (tt < t) {
+      t = tt;
+      face = 1;
     }
   }
-  if (!box_.periodic_y) {
-    if (a.vy < 0.0) {
-      const double tt = now_ + std::max(0.0, y - r) / -a.vy;
-      if (tt < t) {
-        t = tt;
-        face = 2;
-      }
-    } else if (a.vy > 0.0) {
-      const double tt = now_ + std::max(0.0, box_.ly - r - y) / a.vy;
-      if (tt < t) {
-        t = tt;
-        face = 3;
-      }
+  if ((faces & 4u) && a.vy < 0.0) {
+    const double tt = now_ + std::max(0.0, y - r) / -a.vy;
+    if (tt < t) {
+      t = tt;
+      face = 2;
+    }
+  } else if ((faces & 8u) && a.vy > 0.0) {
+    const double tt = now_ + std::max(0.0, box_.ly - r - y) / a.vy;
+    if (tt < t) {
+      t = tt;
+      face = 3;
     }
   }
+}
+
+// A wall a cell's faces do not touch is beyond one of them, at least a cell width (>= d) from
+// the disk's centre, which meets it only r from it: the disk crosses that face first, so that
+// wall's time is later than the crossing and can never be the event (round-off is 14 orders
+// below that margin). That holds for the y walls (every grid spans [0, ly]) and for an x wall
+// at the grid's edge: the piston in a piston-frame grid, both walls in a grid at rest over
+// [0, lx]. A wall moving through the grid (the far wall in the piston frame, the piston in a
+// grid at rest) may be met from any cell.
+void Simulation::set_wall_reach() {
+  open_walls_ = 3u;
+  if (box_.periodic_x) return;
+  const double tol = 1e-9 * box_.lx;
+  const double left = grid_origin(), right = left + grid_.geometry().lx;
+  if (grid_u_ == box_.piston_u && std::abs(box_.piston_position(now_) - left) <= tol)
+    open_walls_ &= ~1u;
+  if (grid_u_ == 0.0 && std::abs(right - box_.lx) <= tol) open_walls_ &= ~2u;
 }
 
 // Scans the given neighbour images of base_cell for the earliest collision of disk i (at now_),
@@ -550,6 +567,9 @@ __attribute__((target("avx2"))) std::size_t Simulation::earliest_avx2(std::int32
   } else {
     HARDSHOCK_AVX2_PAIR_LOOP(false)
   }
+  // Nothing to take unless some lane beats `best` (t_min < best exactly when one does): the
+  // common case, and the reduction below is the kernel's longest chain.
+  if (_mm256_movemask_pd(_mm256_cmp_pd(lane_best, _mm256_set1_pd(best), _CMP_LT_OQ)) == 0) return n;
   // The first candidate (lowest index) with the smallest time: the minimum over the lanes, then
   // the smallest index among the lanes holding it (an empty lane, +inf and k = -1, only wins
   // when every lane is empty, and then nothing is taken).
@@ -633,6 +653,8 @@ __attribute__((target("avx512f"))) std::size_t Simulation::earliest_avx512(std::
     lane_k = _mm512_mask_blend_epi64(better, lane_k, kcur);
   }
 #undef HARDSHOCK_AVX512_PAIR
+  // Nothing to take unless some lane beats `best` (as in the four-lane kernel).
+  if (_mm512_cmp_pd_mask(lane_best, _mm512_set1_pd(best), _CMP_LT_OQ) == 0) return n;
   const double t_min = _mm512_reduce_min_pd(lane_best);
   const __mmask8 at_min = _mm512_cmp_pd_mask(lane_best, _mm512_set1_pd(t_min), _CMP_EQ_OQ);
   const bool take = t_min < best;  // all lanes +inf (nothing found) is never better
@@ -739,10 +761,13 @@ void Simulation::schedule(std::int32_t i) {
   Ev& e = ev_[i];
   double t = e.pair_time;
   std::uint8_t p = e.partner >= 0 ? kPair : kNone;
-  if (wall_faces_) {
+  const CellGrid::CellClass& k = grid_.cell_class(e.cell);
+  // Only the walls this disk may meet before it leaves its cell (set_wall_reach): the others
+  // are later than the crossing, so leaving them out changes no event.
+  if (const unsigned faces = wall_faces_ & (k.blocked | open_walls_)) {
     double tw;
     int fw;
-    wall_time(a, tw, fw);
+    wall_time(a, faces, tw, fw);
     if (tw < t) {
       t = tw;
       p = static_cast<std::uint8_t>(kWall | (fw << 2));
@@ -751,7 +776,6 @@ void Simulation::schedule(std::int32_t i) {
   // Cell crossing, at the absolute time x0 + vx t = bound; outer faces of walled axes are
   // handled by the wall events.
   // (x in the grid frame: x0 - grid_x_ + (vx - grid_u_) t.)
-  const CellGrid::CellClass& k = grid_.cell_class(e.cell);
   const double gvx = a.vx - grid_u_;
   const bool right = gvx > 0.0, up = a.vy > 0.0;
   double xb, yb;
@@ -1076,6 +1100,7 @@ void Simulation::rebase() {
   queue_.shift(shift);
   origin_ += shift;
   now_ = 0.0;
+  set_wall_reach();
 }
 
 // Every prediction afresh with the stamps restarted (a deterministic point: the stamp count
@@ -1093,10 +1118,12 @@ void Simulation::set_piston_speed(double u) {
   box_.piston_u = u;
   // A grid in the piston frame follows the piston: rebuilt in the new frame (a grid left
   // behind by a slower piston would lose the disks between them).
-  if (rebuilt_bin_ > 0 && grid_u_ != u && !box_.periodic_x)
+  if (rebuilt_bin_ > 0 && grid_u_ != u && !box_.periodic_x) {
     regrid_profile(rebuilt_bin_);
-  else
+  } else {
+    set_wall_reach();  // the piston may now move through a grid at rest
     predict_all();
+  }
 }
 
 // ---------------------------------------------------------------- diagnostics ----------

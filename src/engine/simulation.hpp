@@ -283,7 +283,12 @@ class Simulation {
         dy += box_.ly;
     }
   }
-  void wall_time(const Kin& a, double& t, int& face) const;
+  // The earliest impact on the wall faces in `faces` (bit f: face f, as wall_faces_).
+  void wall_time(const Kin& a, unsigned faces, double& t, int& face) const;
+  // Which walls a disk may reach before it leaves its cell, beyond its cell's own outer faces:
+  // bit 0 the piston (-x) unless its face is the grid's left edge, bit 1 the far wall (+x)
+  // unless it is the grid's right edge. Set with the grid frame (set_wall_reach).
+  void set_wall_reach();
   void scan(std::int32_t i, std::int32_t base_cell, std::span<const CellGrid::Image> images,
             bool shifted);
   template <std::size_t K, bool kTags>
@@ -319,11 +324,12 @@ class Simulation {
   Boundaries box_;
   CollisionRule rule_;
   double occupancy_;
-  unsigned wall_faces_ = 0;                    // bit f: face f of the box is a wall (not periodic)
-  PairKernel kernel_ = PairKernel::kBaseline;  // the pair kernel's vector width
-  Prefetch prefetch_ = Prefetch::kAuto;        // the setting
-  Prefetch depth_ = Prefetch::kNear;           // the depth the loop runs now
-  PrefetchTuner tuner_;                        // kAuto: the trials and the winner
+  unsigned wall_faces_ = 0;  // bit f: face f of the box is a wall (not periodic)
+  unsigned open_walls_ = 3;  // walls every cell may reach (set_wall_reach); y walls never are
+  PairKernel kernel_ = PairKernel::kBaseline;    // the pair kernel's vector width
+  Prefetch prefetch_ = Prefetch::kAuto;          // the setting
+  Prefetch depth_ = Prefetch::kNear;             // the depth the loop runs now
+  PrefetchTuner tuner_;                          // kAuto: the trials and the winner
   std::uint64_t tune_mark_ = ~std::uint64_t{0};  // events_total_ at the end of the tuner's span
   void tune_prefetch();
   std::int32_t ahead_ = -1;   // disk whose records were prefetched at the previous event

@@ -670,10 +670,16 @@ struct RefImpact {
   double time, x, y, gn;
 };
 
+// Hits of each wall in a brute-force run: the piston (-x face), the far wall (+x), the y walls.
+struct RefWallHits {
+  std::size_t piston = 0, far = 0, y = 0;
+};
+
 // Independent O(N^2)-per-event EDMD in a walled box: every pair and wall checked at every step,
-// all disks advanced together.
+// all disks advanced together. The -x wall may be a piston with its face at x = piston_u t.
 std::vector<RefImpact> brute_force(std::vector<Disk> d, double diameter, const Boundaries& box,
-                                   double t_end) {
+                                   double t_end, double piston_u = 0.0,
+                                   RefWallHits* hits = nullptr) {
   const double lx = box.lx, ly = box.ly;
   const bool px = box.periodic_x, py = box.periodic_y;
   auto image = [&](double& dx, double& dy) {
@@ -686,12 +692,12 @@ std::vector<RefImpact> brute_force(std::vector<Disk> d, double diameter, const B
   const std::size_t n = d.size();
   for (;;) {
     double best = std::numeric_limits<double>::infinity();
-    int kind = -1;  // 0 pair, 1 wall x, 2 wall y
+    int kind = -1;  // 0 pair, 1 wall x (or piston), 2 wall y
     std::size_t bi = 0, bj = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const Disk& a = d[i];
-      if (!px && a.vx < 0) {
-        const double w = std::max(0.0, a.x - r) / -a.vx;
+      if (!px && a.vx < piston_u) {
+        const double w = std::max(0.0, a.x - r - piston_u * t) / (piston_u - a.vx);
         if (w < best) {
           best = w;
           kind = 1;
@@ -754,11 +760,14 @@ std::vector<RefImpact> brute_force(std::vector<Disk> d, double diameter, const B
       if (px) a.x -= lx * std::floor(a.x / lx);
       if (py) a.y -= ly * std::floor(a.y / ly);
     }
-    if (kind == 1)
-      d[bi].vx = -d[bi].vx;
-    else if (kind == 2)
+    if (kind == 1) {
+      const bool at_piston = d[bi].x < 0.5 * lx;
+      d[bi].vx = at_piston ? 2 * piston_u - d[bi].vx : -d[bi].vx;
+      if (hits) ++(at_piston ? hits->piston : hits->far);
+    } else if (kind == 2) {
       d[bi].vy = -d[bi].vy;
-    else {
+      if (hits) ++hits->y;
+    } else {
       Disk &a = d[bi], &b = d[bj];
       double nx = a.x - b.x, ny = a.y - b.y;
       image(nx, ny);
@@ -790,6 +799,28 @@ std::vector<Disk> expanding_block(std::size_t nx, std::size_t ny, double spacing
                          speed * std::sin(phi)));
     }
   return out;
+}
+
+// The engine's impacts against the reference's, in time order (near-simultaneous impacts at
+// different places may be executed in either order), over the reference's impacts before
+// t_cut: time (engine time minus t0), contact point (modulo the periodic box) and |g_n|.
+void expect_reference_impacts(std::vector<PairImpact> got, const std::vector<RefImpact>& ref,
+                              double t0, double t_cut, const Boundaries& box) {
+  std::sort(got.begin(), got.end(), [](const auto& a, const auto& b) { return a.time < b.time; });
+  std::size_t m = 0;
+  while (m < ref.size() && ref[m].time < t_cut) ++m;
+  ASSERT_GT(m, 200u);
+  ASSERT_GE(got.size(), m);
+  for (std::size_t k = 0; k < m; ++k) {
+    const double ex =
+        box.periodic_x ? std::remainder(got[k].x - ref[k].x, box.lx) : got[k].x - ref[k].x;
+    const double ey =
+        box.periodic_y ? std::remainder(got[k].y - ref[k].y, box.ly) : got[k].y - ref[k].y;
+    ASSERT_NEAR(got[k].time - t0, ref[k].time, 1e-8) << "impact " << k << " of " << m;
+    ASSERT_NEAR(ex, 0.0, 1e-7) << "impact " << k << " of " << m;
+    ASSERT_NEAR(ey, 0.0, 1e-7) << "impact " << k << " of " << m;
+    ASSERT_NEAR(got[k].gn, ref[k].gn, 1e-7) << "impact " << k << " of " << m;
+  }
 }
 
 }  // namespace
@@ -825,25 +856,45 @@ TEST(BruteForce, CollisionSequenceMatchesAnIndependentReference) {
       Recorder rec;
       sim.set_observer(&rec);
       sim.run_until(su.t_end);
-      // Compare the impacts well before t_end, in time order (near-simultaneous impacts at
-      // different places may be executed in either order).
-      auto got = rec.impacts;
-      std::sort(got.begin(), got.end(),
-                [](const auto& a, const auto& b) { return a.time < b.time; });
-      std::size_t m = 0;
-      while (m < ref.size() && ref[m].time < 0.9 * su.t_end) ++m;
-      ASSERT_GT(m, 200u);
-      ASSERT_GE(got.size(), m);
-      for (std::size_t k = 0; k < m; ++k) {
-        const double ex = std::remainder(got[k].x - ref[k].x, su.box.lx);
-        const double ey = std::remainder(got[k].y - ref[k].y, su.box.ly);
-        ASSERT_NEAR(got[k].time, ref[k].time, 1e-8) << "impact " << k << " of " << m;
-        ASSERT_NEAR(ex, 0.0, 1e-7) << "impact " << k << " of " << m;
-        ASSERT_NEAR(ey, 0.0, 1e-7) << "impact " << k << " of " << m;
-        ASSERT_NEAR(got[k].gn, ref[k].gn, 1e-7) << "impact " << k << " of " << m;
-      }
+      // Compare the impacts well before t_end.
+      expect_reference_impacts(rec.impacts, ref, 0.0, 0.9 * su.t_end, su.box);
       EXPECT_EQ(sim.audit(), 0u);
     }
+  }
+}
+
+// A piston driven into the block, in a grid at rest (the piston moves through its columns) and
+// in a grid moving with the piston (the far wall moves through it): a disk meets a wall only
+// from a cell the wall touches or moves through, which is what the engine's wall pruning
+// (Simulation::set_wall_reach) relies on; the impacts must still be the reference's.
+TEST(BruteForce, PistonDrivenCollisionSequenceMatchesTheReference) {
+  const double d = 0.5, up = 1.2, t_end = 2.0;
+  const Boundaries box = walls(9.5, 6.0);
+  const auto start = expanding_block(12, 8, 0.7, d, 33);
+  RefWallHits hits;
+  const auto ref = brute_force(start, d, box, t_end, up, &hits);
+  // Every wall is met many times, or the comparison would not test them.
+  ASSERT_GT(hits.piston, 20u);
+  ASSERT_GT(hits.far, 5u);
+  ASSERT_GT(hits.y, 20u);
+  enum Grid { kAtRest, kPistonFrame };
+  for (const Grid grid : {kAtRest, kPistonFrame}) {
+    SCOPED_TRACE(grid == kAtRest ? "grid at rest" : "grid in the piston frame");
+    Simulation sim(start, d, box, ElasticRule{}, 0.2);
+    sim.set_piston_speed(up);
+    if (grid == kPistonFrame) {
+      sim.regrid_profile(1.0);
+      ASSERT_EQ(sim.grid_speed(), up);
+    } else {
+      ASSERT_EQ(sim.grid_speed(), 0.0);
+    }
+    Recorder rec;
+    sim.set_observer(&rec);
+    sim.run_until(t_end);
+    EXPECT_GT(sim.counters().piston_collisions, 20u);
+    // (The compressed gas collides often: round-off grows past 1e-7 by 0.9 t_end.)
+    expect_reference_impacts(rec.impacts, ref, 0.0, 0.75 * t_end, box);
+    EXPECT_EQ(sim.audit(), 0u);
   }
 }
 
@@ -863,18 +914,7 @@ TEST(BruteForce, CollisionSequenceAfterClockRebaseMatchesTheReference) {
     Recorder rec;
     sim.set_observer(&rec);
     sim.run_until(t0 + span);
-    auto got = rec.impacts;
-    std::sort(got.begin(), got.end(), [](const auto& a, const auto& b) { return a.time < b.time; });
-    std::size_t m = 0;
-    while (m < ref.size() && ref[m].time < 0.9 * span) ++m;
-    ASSERT_GT(m, 200u);
-    ASSERT_GE(got.size(), m);
-    for (std::size_t k = 0; k < m; ++k) {
-      ASSERT_NEAR(got[k].time - t0, ref[k].time, 1e-8) << "impact " << k << " of " << m;
-      ASSERT_NEAR(std::remainder(got[k].x - ref[k].x, box.lx), 0.0, 1e-7) << "impact " << k;
-      ASSERT_NEAR(std::remainder(got[k].y - ref[k].y, box.ly), 0.0, 1e-7) << "impact " << k;
-      ASSERT_NEAR(got[k].gn, ref[k].gn, 1e-7) << "impact " << k;
-    }
+    expect_reference_impacts(rec.impacts, ref, t0, 0.9 * span, box);
   }
 }
 
