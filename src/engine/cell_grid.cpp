@@ -71,7 +71,7 @@ std::int32_t floor_div(std::int32_t a, std::int32_t b) {
 
 struct BuildScratch {
   std::vector<std::uint8_t> repeats;
-  std::vector<std::int32_t> base, img_off;
+  std::vector<std::int32_t> img_off;
   std::vector<Img> imgs;
 };
 
@@ -108,12 +108,10 @@ void CellGrid::finish_build() {
   // side) have the same rows, sees exactly what the cell below it sees, one row up: its images are
   // those shifted by one cell and its class is the same. Most cells are such (shock runs regrid
   // often, and this is most of the cost of a regrid). Such a repeat cell stores no images of its
-  // own: they are those of base[cell] (the last cell below it that is not a repeat) shifted by
-  // cell - base[cell].
+  // own: they are those of row 3 of its column (the last row below it that is not a repeat),
+  // shifted by the rows between.
   std::vector<std::uint8_t>& repeats = sc.repeats;
-  std::vector<std::int32_t>& base = sc.base;
   repeats.assign(nc, 0);
-  base.resize(nc);
   for (std::int32_t g = 0; g < ncols; ++g) {
     const Column& col = columns_[g];
     auto same_rows = [&](std::int32_t h) {
@@ -126,10 +124,7 @@ void CellGrid::finish_build() {
     // Two columns either side: a face crossing into the next column meets the images of that
     // column's cells, which reach one column further.
     if (!same_rows(g - 2) || !same_rows(g - 1) || !same_rows(g + 1) || !same_rows(g + 2)) continue;
-    for (std::int32_t r = 4; r + 4 < col.ny; ++r) {
-      repeats[col.first + r] = 1;
-      base[col.first + r] = col.first + 3;
-    }
+    for (std::int32_t r = 4; r + 4 < col.ny; ++r) repeats[col.first + r] = 1;
   }
 
   // Every neighbour image of every cell that is not a repeat: rectangles closer than d in that
@@ -178,7 +173,7 @@ void CellGrid::finish_build() {
   }
   // The images of any cell, repeat or not, in order.
   auto for_images = [&](std::int32_t c, auto&& f) {
-    const std::int32_t b = repeats[c] ? base[c] : c, shift = c - b;
+    const std::int32_t b = repeats[c] ? columns_[cell_[c].col].first + 3 : c, shift = c - b;
     for (std::int32_t m = img_off[b]; m < img_off[b + 1]; ++m)
       f(Img{imgs[m].cell + shift, imgs[m].sx, imgs[m].sy});
   };
