@@ -20,6 +20,9 @@ FULL=${FULL:-0}
 # a killed `make paper FULL=1` resumes each unfinished run from its checkpoint when rerun.
 if [ "$FULL" = 1 ]; then CKPT=${CKPT:-300}; else CKPT=${CKPT:-0}; fi
 PY=/usr/bin/python3
+# The runs of one gas share each realization's thermalized state (src/scenario/thermal_cache.hpp:
+# the outputs are byte-identical without it); 1.3 MB per realization, removed at the end.
+THERMAL=$ROOT/.thermal-cache
 mkdir -p "$ROOT" "$FIGS"
 log() { printf '[paper] %s\n' "$*" >&2; }
 # realizations: the paper's 50 in FULL mode, else the quick count given.
@@ -30,10 +33,10 @@ shock() {  # name toml quick_realizations jobs [--set ...]
   shift 4
   log "run $name"
   if [ -f "$ROOT/$name/checkpoint/config.toml" ]; then
-    "$HS" run --resume "$ROOT/$name" --jobs "$j" --progress=lines >/dev/null
+    "$HS" run --resume "$ROOT/$name" --jobs "$j" --progress=lines --thermal-cache "$THERMAL" >/dev/null
   else
     "$HS" run "paper/$toml" --out "$ROOT/$name" --skip-if-done --overwrite --jobs "$j" \
-      --progress=lines --set run.realizations="$(real "$q")" \
+      --progress=lines --thermal-cache "$THERMAL" --set run.realizations="$(real "$q")" \
       --set run.checkpoint_interval="$CKPT" "$@" >/dev/null
   fi
   if [ ! -f "$ROOT/$name/analysis.json" ] || [ "$ROOT/$name/fields.h5" -nt "$ROOT/$name/analysis.json" ] ||
@@ -78,12 +81,13 @@ sweep() {  # finished points are reused; an unchanged sweep.csv keeps its time (
   log "sweep $1"
   if [ -f "$csv" ]; then cp -p "$csv" "$prev"; fi
   "$HS" sweep "paper/$1.toml" --overwrite --vary piston.speed=$UPS --set run.realizations="$(real 1)" \
-    --out "$ROOT/$1" --jobs "$2" >/dev/null
+    --out "$ROOT/$1" --jobs "$2" --thermal-cache "$THERMAL" >/dev/null
   if [ -f "$prev" ] && cmp -s "$csv" "$prev"; then touch -r "$prev" "$csv"; fi
   rm -f "$prev"
 }
 for sw in hugoniot velocity; do maybe_spawn sweep "$sw" "$(each)"; done
 drain
+rm -rf "$THERMAL"  # every shock run is done
 # Homogeneous cooling: tau_clust at eta 0.05-0.25 for each eps (N = 10,000; about a second each).
 if "$HS" config | grep -Eq '^# what to simulate.*Allowed: one of .*\bcooling\b'; then
   cool() {

@@ -1,7 +1,8 @@
 #pragma once
 // Shared by the checkpoint tests (tests/scenario/checkpoint_test.cpp, in process, and
-// tests/cli/checkpoint_cli_test.cpp, through the binary): file bytes, the physics of a
-// summary, and a fresh scratch directory per test.
+// tests/cli/checkpoint_cli_test.cpp, through the binary) and the thermal cache's
+// (tests/scenario/thermal_cache_test.cpp): file bytes, the physics of a summary, a fresh scratch
+// directory per test, and a shock run into a directory.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -11,6 +12,8 @@
 #include <sstream>
 #include <string>
 
+#include "io/atomic_file.hpp"
+#include "scenario/shock.hpp"
 #include "scenario/summary_stats.hpp"
 
 namespace hardshock::testing {
@@ -39,6 +42,15 @@ inline std::filesystem::path fresh_test_dir(const std::string& prefix) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+/// The shock scenario's ensemble of `c` with `opt`, written to `dir`; its summary.
+inline nlohmann::json shock_run(const Config& c, const std::filesystem::path& dir,
+                                RunOptions opt = {}) {
+  io::OutputDir out(dir);
+  const auto s = run_shock(c, opt, out);
+  out.keep();
+  return s;
 }
 
 }  // namespace hardshock::testing

@@ -191,7 +191,8 @@ def _read_snapshots(path: Path) -> dict:
 
 
 def run(config: ConfigLike = None, *, jobs: int = 1, out: Optional[PathLike] = None,
-        check: bool = False, resume: Optional[PathLike] = None, **overrides: Any) -> Run:
+        check: bool = False, resume: Optional[PathLike] = None,
+        thermal_cache: Optional[PathLike] = None, **overrides: Any) -> Run:
     """Runs a scenario exactly as ``hardshock run`` does and returns the finished ``Run``.
 
     config: None (the defaults: the paper's headline shock, one realization), a TOML file, or a
@@ -204,6 +205,10 @@ def run(config: ConfigLike = None, *, jobs: int = 1, out: Optional[PathLike] = N
     check: the overlap audit at every sample (``--check``).
     resume: continue the checkpointed run in that directory (config and overrides must then be
         empty, except run.checkpoint_interval).
+    thermal_cache: a directory where shock runs of one gas share each realization's thermalized
+        state (``--thermal-cache``): a run differing only after the thermalization (piston
+        speed, duration, sampling, ...) restores it instead of thermalizing; byte-identical
+        outputs either way.
 
     The run is the CLI's own ``run_command`` in a child process (this interpreter, module
     ``hardshock._cli``): config.toml, fields.h5 and snapshots.h5 are byte-identical to the CLI's
@@ -238,6 +243,8 @@ def run(config: ConfigLike = None, *, jobs: int = 1, out: Optional[PathLike] = N
     args += ["--jobs", str(jobs)]
     if check:
         args.append("--check")
+    if thermal_cache is not None:
+        args += ["--thermal-cache", str(thermal_cache)]
     before = set(os.listdir(out_dir)) if out_dir.is_dir() and not made_tmp else None
     rc, err = _child(args, out_dir, before)
     if rc == 0:

@@ -21,6 +21,7 @@
 #include "scenario/checkpoint.hpp"
 #include "scenario/scenarios.hpp"
 #include "scenario/setup.hpp"
+#include "scenario/thermal_cache.hpp"
 
 namespace hardshock {
 
@@ -45,6 +46,10 @@ options:
   --progress=MODE   auto (default: a line rewritten in place when stderr is a terminal, else
                     a plain line every 30 s), lines, lines:SECONDS (a plain line that often),
                     or off
+  --thermal-cache DIR  keep each realization's thermalized state in DIR and reuse it in runs
+                    that differ only after the thermalization (piston speed, duration,
+                    sampling, ...): the outputs are byte-identical with or without it
+                    (shock runs with regrids; entries are keyed by this binary and the config)
   --resume DIR      continue the stopped or killed run in DIR from its checkpoint (with the
                     config and options it was started with; --jobs may change, and
                     --set run.checkpoint_interval=S the checkpoint cadence)
@@ -64,23 +69,6 @@ larger restitution), 130 / 143 stopped by SIGINT / SIGTERM with a checkpoint (co
 )";
 
 namespace {
-
-// The resolved config, key by key (dotted name -> TOML literal).
-std::map<std::string, std::string> flat(const Config& c) {
-  std::map<std::string, std::string> m;
-  std::istringstream in(c.to_toml(false));
-  std::string line, table;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    if (line.front() == '[') {
-      table = line.substr(1, line.size() - 2);
-      continue;
-    }
-    const auto eq = line.find(" = ");
-    m[(table.empty() ? "" : table + ".") + line.substr(0, eq)] = line.substr(eq + 3);
-  }
-  return m;
-}
 
 ProgressMode parse_progress(const std::string& v) {
   ProgressBoard::instance().set_lines_gap(30.0);
@@ -121,8 +109,9 @@ int resume_command(const std::string& resume, const ConfigArgs& given_config,
 int run_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   namespace fs = std::filesystem;
   ConfigArgs config;
-  std::string out_dir, range, resume;
+  std::string out_dir, range, resume, thermal_dir;
   RunOptions opt;
+  std::optional<ThermalCache> thermal;
   bool skip_if_done = false, overwrite = false;
   std::string progress = "auto";
   return exit_on_bad_usage(err, [&]() -> int {
@@ -146,11 +135,19 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
         range = a.value();
       } else if (a.option("--resume")) {
         resume = a.value();
+      } else if (a.option("--thermal-cache")) {
+        thermal_dir = a.value();
       } else if (!config.take(a)) {
         throw a.unknown("run");
       }
     }
     opt.progress = parallel::rank() == 0 ? parse_progress(progress) : ProgressMode::Off;
+    if (!thermal_dir.empty()) {
+      if (std::filesystem::exists(thermal_dir) && !std::filesystem::is_directory(thermal_dir))
+        throw UsageError("option --thermal-cache = " + thermal_dir +
+                         " is not a directory: allowed a directory (created if missing)");
+      opt.thermal_cache = &thermal.emplace(thermal_dir);
+    }
     if (!resume.empty()) {
       if (overwrite)
         throw UsageError(
@@ -322,8 +319,8 @@ int resume_command(const std::string& resume, const ConfigArgs& given_config,
     Config want = config_path.empty() ? cfg : std::move(given);
     if (config_path.empty())
       for (const auto& s : sets) want.set(s);  // (no validate: all but the cadence must equal cfg)
-    const auto have = flat(cfg);
-    for (const auto& [key, value] : flat(want)) {
+    const auto have = cfg.flat();
+    for (const auto& [key, value] : want.flat()) {
       if (key == "run.checkpoint_interval" || have.at(key) == value) continue;
       throw ConfigError("config key '" + key + "' = " + value + " differs from the resumed run's " +
                         have.at(key) +
@@ -332,7 +329,7 @@ int resume_command(const std::string& resume, const ConfigArgs& given_config,
     interval = want.real("run.checkpoint_interval");
     if (!(interval > 0))
       throw ConfigError(
-          "config key 'run.checkpoint_interval' = " + flat(want).at("run.checkpoint_interval") +
+          "config key 'run.checkpoint_interval' = " + want.flat().at("run.checkpoint_interval") +
           " is out of range with --resume: allowed (0, 1e+09]");
   }
   return execute(cfg, opt, resume, interval, out, err);

@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "analysis/end_state.hpp"
@@ -16,6 +17,7 @@
 #include "io/provenance.hpp"
 #include "parallel/mpi.hpp"
 #include "scenario/shock.hpp"
+#include "scenario/thermal_cache.hpp"
 #include "theory/shock.hpp"
 
 namespace hardshock {
@@ -44,11 +46,13 @@ int sweep_command(const std::vector<std::string>& args, std::ostream& out, std::
   std::string vary, out_dir;
   unsigned jobs = 1;
   bool overwrite = false;
+  std::string thermal_dir;
+  std::optional<ThermalCache> thermal;
   return exit_on_bad_usage(err, [&]() -> int {
     for (ArgWalk a(args); a.next();) {
       if (a.help()) {
         out << "usage: hardshock sweep CONFIG.toml --vary KEY=V1,V2,... [--set KEY=VALUE]... "
-               "[--out DIR] [--jobs J]\n\n"
+               "[--out DIR] [--jobs J] [--thermal-cache DIR]\n\n"
                "Runs one shock ensemble per value of KEY into DIR/KEY=V/ (finished points, whose\n"
                "summary.json exists for the same resolved config, are not rerun) and writes\n"
                "DIR/sweep.csv and DIR/sweep.h5: per point the MD end state registered next to the\n"
@@ -58,7 +62,9 @@ int sweep_command(const std::vector<std::string>& args, std::ostream& out, std::
                "isothermal\n"
                "theory beside them. Units: speeds u_rms1, ratios over the initial state.\n"
                "One --vary per sweep. A point directory holding a finished run of another\n"
-               "config is not replaced unless --overwrite is given (exit 2).\n";
+               "config is not replaced unless --overwrite is given (exit 2).\n"
+               "--thermal-cache DIR: the points thermalize each realization once between them\n"
+               "(and with other runs given the same DIR); outputs are byte-identical without it.\n";
         return 0;
       } else if (a.option("--vary")) {
         if (!vary.empty())
@@ -71,9 +77,17 @@ int sweep_command(const std::vector<std::string>& args, std::ostream& out, std::
         out_dir = a.value();
       } else if (a.option("--jobs")) {
         jobs = parse_jobs(a.value());
+      } else if (a.option("--thermal-cache")) {
+        thermal_dir = a.value();
       } else if (!config.take(a)) {
         throw a.unknown("sweep");
       }
+    }
+    if (!thermal_dir.empty()) {
+      if (fs::exists(thermal_dir) && !fs::is_directory(thermal_dir))
+        throw UsageError("option --thermal-cache = " + thermal_dir +
+                         " is not a directory: allowed a directory (created if missing)");
+      thermal.emplace(thermal_dir);
     }
     const auto eq = vary.find('=');
     if (vary.empty() || eq == std::string::npos || eq == 0 || eq + 1 == vary.size())
@@ -136,6 +150,7 @@ int sweep_command(const std::vector<std::string>& args, std::ostream& out, std::
         io::OutputDir od(dir);
         RunOptions opt;
         opt.jobs = jobs;
+        if (thermal) opt.thermal_cache = &*thermal;
         nlohmann::json s = run_shock(c, opt, od);
         if (parallel::rank() != 0) {
           od.keep();

@@ -10,6 +10,12 @@ EngineState Simulation::save_state() const {
   if (events_total_ != rebuilt_events_ || now_ != rebuilt_now_ || origin_ != rebuilt_origin_)
     throw std::logic_error(
         "Simulation::save_state: not at a canonical point (events since the last grid rebuild)");
+  return save_state_for_rebuild();
+}
+
+EngineState Simulation::save_state_for_rebuild() const {
+  if (rebuild_pending_)
+    throw std::logic_error("Simulation::save_state: a restored state awaits its grid rebuild");
   EngineState s;
   const std::size_t n = kin_.size();
   s.n = n;
@@ -39,7 +45,7 @@ EngineState Simulation::save_state() const {
   return s;
 }
 
-void Simulation::load_state(const EngineState& s) {
+void Simulation::restore_disks(const EngineState& s) {
   const std::size_t n = kin_.size();
   auto mismatch = [](const std::string& what) {
     return std::runtime_error("checkpoint: the saved engine state has another " + what +
@@ -73,6 +79,20 @@ void Simulation::load_state(const EngineState& s) {
   events_total_ = s.events_total;
   ahead_ = ahead2_ = ahead3_ = -1;
   set_prefetch(prefetch_, tuner_.spans());  // the tuner starts over at the restored event count
+}
+
+void Simulation::load_state_for_rebuild(const EngineState& s) {
+  restore_disks(s);
+  // The saved cells only for sync() until the rebuild (which locates every disk afresh); the
+  // grid keeps whatever it held, unused: nothing is predicted until then.
+  for (std::size_t k = 0; k < kin_.size(); ++k) ev_[k].cell = s.cell[k];
+  rebuilt_bin_ = s.grid_bin;
+  rebuild_pending_ = true;
+}
+
+void Simulation::load_state(const EngineState& s) {
+  restore_disks(s);
+  const std::size_t n = kin_.size();
   // The canonical rebuild. The saved order is already the cell order of this grid, so the
   // re-sort inside is the identity; anything else means the state was not canonical.
   if (s.grid_bin > 0)

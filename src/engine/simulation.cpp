@@ -129,6 +129,7 @@ void Simulation::place_in_grid() {
   rebuilt_events_ = events_total_;
   rebuilt_now_ = now_;
   rebuilt_origin_ = origin_;
+  rebuild_pending_ = false;
 }
 
 void Simulation::regrid_uniform() {
@@ -1072,6 +1073,8 @@ void Simulation::loop(const Rule& rule, double t_end, std::span<SystemEvent* con
 }
 
 void Simulation::run_until(double t_end, std::span<SystemEvent* const> sys) {
+  if (rebuild_pending_)
+    throw std::logic_error("Simulation::run_until: a restored state awaits its grid rebuild");
   std::visit([&](const auto& rule) { loop(rule, t_end, sys); }, rule_);
 }
 
@@ -1118,7 +1121,9 @@ void Simulation::set_piston_speed(double u) {
   box_.piston_u = u;
   // A grid in the piston frame follows the piston: rebuilt in the new frame (a grid left
   // behind by a slower piston would lose the disks between them).
-  if (rebuilt_bin_ > 0 && grid_u_ != u && !box_.periodic_x) {
+  if (rebuild_pending_) {
+    // load_state_for_rebuild(): the rebuild that must come next makes every prediction.
+  } else if (rebuilt_bin_ > 0 && grid_u_ != u && !box_.periodic_x) {
     regrid_profile(rebuilt_bin_);
   } else {
     set_wall_reach();  // the piston may now move through a grid at rest

@@ -191,6 +191,15 @@ class Simulation {
   /// run continues bit for bit as the one that saved it.
   EngineState save_state() const;
   void load_state(const EngineState& s);
+  /// The same state at any moment between events, for a run that rebuilds its grid right after
+  /// restoring it (scenario/thermal_cache.hpp): load_state_for_rebuild() restores the disks,
+  /// clocks and counters and leaves everything a rebuild re-derives (cells, the order within
+  /// them, predictions, stamps, queue) to the regrid_uniform() / regrid_profile() that must
+  /// come next; that rebuild continues bit for bit as the saving run's rebuild at that moment
+  /// does. Until then only set_piston_speed() (which leaves its predicting to that rebuild),
+  /// sync(), disks() and the accessors may be used; running throws.
+  EngineState save_state_for_rebuild() const;
+  void load_state_for_rebuild(const EngineState& s);
 
   /// Stamps restart (with every prediction made afresh) when they reach this many events; a
   /// smaller period than the default 2^30 is for tests of that restart.
@@ -351,6 +360,9 @@ class Simulation {
   std::uint32_t stamp_ = 0;
   std::uint32_t stamp_refresh_ = kStampRefresh;
   void refresh_stamps();
+  // load_state_for_rebuild() ran and no rebuild since: nothing is in the grid or predicted.
+  bool rebuild_pending_ = false;
+  void restore_disks(const EngineState& s);  // the part of a load both kinds share
   // The last grid rebuild, for save_state: regrid_profile's bin (0: uniform), and the event
   // count and clock then.
   double rebuilt_bin_ = 0.0;

@@ -651,4 +651,20 @@ std::string Config::to_toml(bool with_comments) const {
   return o.str();
 }
 
+std::map<std::string, std::string> Config::flat() const {
+  std::map<std::string, std::string> m;
+  std::istringstream in(to_toml(false));
+  std::string line, table;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (line.front() == '[') {
+      table = line.substr(1, line.size() - 2);
+      continue;
+    }
+    const auto eq = line.find(" = ");
+    m[(table.empty() ? "" : table + ".") + line.substr(0, eq)] = line.substr(eq + 3);
+  }
+  return m;
+}
+
 }  // namespace hardshock

@@ -55,6 +55,8 @@ class Config {
 
   /// The resolved config as TOML; with comments, each key's meaning, unit and range.
   std::string to_toml(bool with_comments) const;
+  /// The resolved config key by key: dotted name -> the TOML literal of its value.
+  std::map<std::string, std::string> flat() const;
 
  private:
   /// Keys not given explicitly take the scenario's defaults (scenario_defaults()).

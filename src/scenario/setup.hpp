@@ -14,7 +14,8 @@
 
 namespace hardshock {
 
-class Checkpoint;  // scenario/checkpoint.hpp
+class Checkpoint;    // scenario/checkpoint.hpp
+class ThermalCache;  // scenario/thermal_cache.hpp
 
 SystemGeometry geometry_from(const Config& cfg);
 CollisionRule rule_from(const Config& cfg);
@@ -51,6 +52,9 @@ struct RunOptions {
   ProgressMode progress = ProgressMode::Off;                 ///< progress on stderr
   std::int64_t first_realization = 0, end_realization = -1;  ///< range; -1 = all
   Checkpoint* checkpoint = nullptr;  ///< save and resume realizations there (null: never)
+  /// Thermalized states shared across runs (null: every realization thermalizes); the outputs
+  /// are the same either way.
+  const ThermalCache* thermal_cache = nullptr;
 };
 
 }  // namespace hardshock

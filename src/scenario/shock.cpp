@@ -20,6 +20,7 @@
 #include "scenario/driver.hpp"
 #include "scenario/phases.hpp"
 #include "scenario/shock_ensemble.hpp"
+#include "scenario/thermal_cache.hpp"
 #include "stats/line_fit.hpp"
 #include "theory/shock.hpp"
 
@@ -264,8 +265,10 @@ void Shock::run(Realization& r, const RealizationContext& ctx) const {
     state(*resumed);
     resumed->expect_end();
   } else {
-    // ---- phase 1: thermalize, the piston at rest
-    const Thermalized th = thermalize(*sim, t_th_, watch);
+    // ---- phase 1: thermalize, the piston at rest (through the thermal cache only when the
+    // regrid below follows: the cache's exactness rests on that rebuild)
+    const Thermalized th = regrid_ > 0 ? thermalize_cached(*sim, t_th_, watch, ctx, cfg_)
+                                       : thermalize(*sim, t_th_, watch);
     e0 = th.kinetic_energy;
     thermalized = th.moments;
     sim->set_piston_speed(up_);

@@ -197,6 +197,10 @@ std::vector<Bad> bad_inputs() {
   b.push_back({"unknown option", {"--frobnicate"}, "", {"--frobnicate", "--help"}});
   b.push_back({"--jobs 0", {"--jobs", "0"}, "", {"--jobs", "0", "allowed", "[1, 1024]"}});
   b.push_back({"--jobs not a number", {"--jobs", "many"}, "", {"--jobs", "many", "allowed"}});
+  b.push_back({"--thermal-cache a file",
+               {"--thermal-cache", "bad.toml"},
+               "scenario = \"shock\"\n",
+               {"--thermal-cache", "bad.toml", "not a directory", "allowed"}});
   b.push_back({"--set without =", {"--set", "system.n"}, "", {"--set", "system.n", "KEY=VALUE"}});
   b.push_back({"--jobs without value", {"--jobs"}, "", {"--jobs", "value"}});
   b.push_back({"two config files", {"a.toml", "b.toml"}, "", {"b.toml"}});

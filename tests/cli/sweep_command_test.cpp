@@ -53,6 +53,41 @@ TEST(Sweep, RunsEachPointOnceAndWritesTheTable) {
   fs::remove_all(dir);
 }
 
+TEST(Sweep, TheThermalCacheLeavesEveryPointUnchanged) {
+  // Two points of one gas thermalize each realization once between them
+  // (scenario/thermal_cache.hpp); each point's files are those of the sweep without the cache.
+  const fs::path dir = fs::temp_directory_path() / "hardshock_sweep_cache_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path cfg = dir / "base.toml";
+  std::ofstream(cfg) << "scenario = \"shock\"\n[system]\nn = 1500\n[run]\nthermalize = "
+                        "1.0\npiston_displacement = 10.0\nrealizations = 2\n";
+  auto args = [&](const char* out) {
+    return std::vector<std::string>{
+        cfg.string(), "--vary", "piston.speed=8,12", "--out", (dir / out).string(), "--jobs", "2"};
+  };
+  ASSERT_EQ(sweep(args("plain")), 0);
+  auto cached = args("cached");
+  cached.insert(cached.end(), {"--thermal-cache", (dir / "cache").string()});
+  ASSERT_EQ(sweep(cached), 0);
+  std::size_t entries = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "cache"))
+    entries += e.is_regular_file();
+  EXPECT_EQ(entries, 2u) << "one entry per realization, shared by the two points";
+  auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  };
+  for (const char* point : {"piston.speed=8", "piston.speed=12"})
+    for (const char* f : {"fields.h5", "snapshots.h5"})
+      EXPECT_EQ(bytes(dir / "plain" / point / f), bytes(dir / "cached" / point / f))
+          << point << "/" << f;
+  EXPECT_EQ(bytes(dir / "plain" / "sweep.h5"), bytes(dir / "cached" / "sweep.h5"));
+  fs::remove_all(dir);
+}
+
 TEST(Sweep, BadVaryIsAOneLineError) {
   std::string err;
   EXPECT_EQ(sweep({"--vary", "piston.speed"}, &err), 2);

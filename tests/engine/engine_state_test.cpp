@@ -97,6 +97,31 @@ void expect_same(const Simulation& a, const Simulation& b) {
   EXPECT_EQ(c.piston_work, d.piston_work);
 }
 
+// A state through an archive and back, as a checkpoint or a thermal cache entry stores it.
+EngineState round_trip(const EngineState& saved) {
+  io::OutArchive out;
+  out(saved);
+  EngineState s;
+  io::InArchive in(out.bytes());
+  in(s);
+  in.expect_end();
+  return s;
+}
+
+// Continues the original `a` and the restored `b` from t_save to t_end with the same regrids
+// (every `every` tau1, bin as Regrid's): they must agree bit for bit.
+void expect_same_continuation(Simulation& a, Simulation& b, double t_save, double every, double bin,
+                              double t_end) {
+  EXPECT_EQ(b.time(), t_save);
+  Regrid ra(t_save + every, every, bin), rb(t_save + every, every, bin);
+  SystemEvent* sa[] = {&ra};
+  SystemEvent* sb[] = {&rb};
+  a.run_until(t_end, sa);
+  b.run_until(t_end, sb);
+  expect_same(a, b);
+  EXPECT_GT(a.counters().collisions, 1000u);
+}
+
 // Runs `setup` (which ends at a canonical point) on one Simulation, saves, and continues it to
 // t_end with regrids; a second Simulation of the same config loads the state (through an
 // archive round trip) and continues with the same regrids. Both must agree bit for bit.
@@ -104,24 +129,10 @@ void check_resume(const Config& cfg, const std::function<double(Simulation&)>& s
                   double bin, double t_end) {
   auto a = make_simulation(cfg, 7);
   const double t_save = setup(*a);
-  io::OutArchive out;
-  out(a->save_state());
-  Regrid ra(t_save + every, every, bin);
-  SystemEvent* sa[] = {&ra};
-  a->run_until(t_end, sa);
-
+  const EngineState s = round_trip(a->save_state());
   auto b = make_simulation(cfg, 99);  // another start: everything must come from the state
-  EngineState s;
-  io::InArchive in(out.bytes());
-  in(s);
-  in.expect_end();
   b->load_state(s);
-  EXPECT_EQ(b->time(), t_save);
-  Regrid rb(t_save + every, every, bin);
-  SystemEvent* sb[] = {&rb};
-  b->run_until(t_end, sb);
-  expect_same(*a, *b);
-  EXPECT_GT(a->counters().collisions, 1000u);
+  expect_same_continuation(*a, *b, t_save, every, bin, t_end);
 }
 
 }  // namespace
@@ -196,4 +207,43 @@ TEST(EngineState, LoadRefusesAnotherSystem) {
   bad.orig[0] = bad.orig[1];  // not a permutation
   auto c = make_simulation(shock_like(), 3);
   EXPECT_THROW(c->load_state(bad), std::runtime_error);
+}
+
+namespace {
+
+// The thermal cache's use of the engine (scenario/thermal_cache.hpp): a state saved between
+// events (no rebuild since, so save_state() refuses it) and restored with
+// load_state_for_rebuild() into a fresh Simulation; both then start the piston and rebuild,
+// and must continue bit for bit alike.
+void check_restore_before_rebuild(const Config& cfg, double t_save, double up, double bin,
+                                  double every, double t_end) {
+  auto a = make_simulation(cfg, 7);
+  a->run_until(t_save);
+  ASSERT_THROW(a->save_state(), std::logic_error) << "the test must save between rebuilds";
+  const EngineState s = round_trip(a->save_state_for_rebuild());
+  auto start = [&](Simulation& s) {
+    s.set_piston_speed(up);
+    if (bin > 0)
+      s.regrid_profile(bin);
+    else
+      s.regrid_uniform();
+  };
+  start(*a);
+  auto b = make_simulation(cfg, 99);  // another start: everything must come from the state
+  b->load_state_for_rebuild(s);
+  EXPECT_THROW(b->run_until(t_save + 1.0), std::logic_error) << "ran before the rebuild";
+  EXPECT_THROW(b->save_state_for_rebuild(), std::logic_error);
+  start(*b);
+  expect_same_continuation(*a, *b, t_save, every, bin, t_end);
+}
+
+}  // namespace
+
+TEST(EngineState, AStateSavedBetweenEventsContinuesExactlyAfterAPistonStartAndRebuild) {
+  // The shock scenario's piston start after its thermalization, past a clock rebase (16 tau1).
+  check_restore_before_rebuild(shock_like(), 17.3, 1.0, 0.5, 0.4, 20.0);
+}
+
+TEST(EngineState, AStateSavedBetweenEventsWithTcHistoryContinuesExactlyAfterARebuild) {
+  check_restore_before_rebuild(periodic_tc(), 1.7, 0.0, 0.0, 0.5, 4.0);
 }

@@ -58,6 +58,22 @@ def test_python_run_is_byte_identical_to_cli(pair):
     assert without_wall_clock(a) == without_wall_clock(b)
 
 
+def test_thermal_cache_from_python_restores_and_keeps_the_run_byte_identical(pair, tmp_path):
+    # The extension module keys the cache by its own file (not the interpreter's): a first run
+    # fills it, a run at another piston speed restores every realization, and the files are
+    # those of the run that thermalized.
+    cli_dir, _ = pair
+    cache = tmp_path / "thermal"
+    hardshock.run(SMALL, jobs=2, out=tmp_path / "fill", piston_speed=14, thermal_cache=cache)
+    entries = sorted(p for p in cache.rglob("*.bin"))
+    assert len(entries) == 2
+    inodes = [p.stat().st_ino for p in entries]
+    run = hardshock.run(SMALL, jobs=2, out=tmp_path / "hit", piston_speed=10, thermal_cache=cache)
+    assert [p.stat().st_ino for p in entries] == inodes, "a realization thermalized again"
+    for name in ("fields.h5", "snapshots.h5"):
+        assert (cli_dir / name).read_bytes() == (run.path / name).read_bytes(), name
+
+
 def test_fields_dataset(pair):
     _, run = pair
     f = run.fields

@@ -30,6 +30,7 @@ namespace fs = std::filesystem;
 
 using testing::fresh_test_dir;
 using testing::physics_of;
+using testing::shock_run;
 using testing::slurp;
 
 // observe: observe.list (the observable plugins, e.g. "vorticity").
@@ -44,13 +45,6 @@ Config small_shock(const std::string& observe = "default") {
   c.set("sampling.grid_times=[0.2, 0.6]");
   c.validate();
   return c;
-}
-
-nlohmann::json shock_run(const Config& c, const fs::path& dir, RunOptions opt = {}) {
-  io::OutputDir out(dir);
-  const auto s = run_shock(c, opt, out);
-  out.keep();
-  return s;
 }
 
 class CheckpointTest : public ::testing::Test {
