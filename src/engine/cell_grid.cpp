@@ -26,9 +26,11 @@ void CellGrid::build_uniform(const GridGeometry& g, double cell_size) {
 }
 
 void CellGrid::build_slabs(const GridGeometry& g, std::span<const double> x_edges,
-                           std::span<const double> cell_sizes) {
+                           std::span<const double> cell_sizes, std::span<const double> aspects) {
   if (x_edges.size() != cell_sizes.size() + 1 || cell_sizes.empty())
     throw std::invalid_argument("CellGrid: need one cell size per slab");
+  if (!aspects.empty() && aspects.size() != cell_sizes.size())
+    throw std::invalid_argument("CellGrid: need one aspect per slab");
   geom_ = g;
   slabs_.clear();
   const double dmin = kMinCellOverDiameter * g.diameter;
@@ -38,8 +40,11 @@ void CellGrid::build_slabs(const GridGeometry& g, std::span<const double> x_edge
     s.x0 = x_edges[k];
     s.x1 = x_edges[k + 1];
     const double cs = std::max(cell_sizes[k], dmin);
-    s.nx = std::max<std::int32_t>(1, static_cast<std::int32_t>(std::floor((s.x1 - s.x0) / cs)));
-    s.ny = std::max<std::int32_t>(1, static_cast<std::int32_t>(std::floor(g.ly / cs)));
+    // Width cs sqrt(a), height cs / sqrt(a) (same area), the height at least dmin.
+    const double a = aspects.empty() ? 1.0 : std::clamp(aspects[k], 1.0, kMaxAspect);
+    const double h = a > 1.0 ? std::max(cs / std::sqrt(a), dmin) : cs, w = cs * cs / h;
+    s.nx = std::max<std::int32_t>(1, static_cast<std::int32_t>(std::floor((s.x1 - s.x0) / w)));
+    s.ny = std::max<std::int32_t>(1, static_cast<std::int32_t>(std::floor(g.ly / h)));
     s.wx = (s.x1 - s.x0) / s.nx;
     s.hy = g.ly / s.ny;
     if (s.wx < g.diameter * (kMinCellOverDiameter - 1e-9) && cell_sizes.size() > 1)
@@ -543,6 +548,16 @@ double CellGrid::auto_occupancy(double eta) {
 void CellGrid::choose_layout(const GridGeometry& g, std::span<const std::int64_t> counts,
                              double target_occupancy, std::vector<double>& x_edges,
                              std::vector<double>& cell_sizes) {
+  std::vector<double> aspects;
+  choose_layout(g, counts, {}, target_occupancy, x_edges, cell_sizes, aspects);
+}
+
+void CellGrid::choose_layout(const GridGeometry& g, std::span<const std::int64_t> counts,
+                             std::span<const double> stream_ratio, double target_occupancy,
+                             std::vector<double>& x_edges, std::vector<double>& cell_sizes,
+                             std::vector<double>& aspects) {
+  if (!stream_ratio.empty() && stream_ratio.size() != counts.size())
+    throw std::invalid_argument("CellGrid: need one stream ratio per bin");
   const double dmin = kMinCellOverDiameter * g.diameter;
   const double bin = g.lx / static_cast<double>(counts.size());
   const double smax = std::max(dmin, std::min(g.ly, bin));
@@ -556,26 +571,40 @@ void CellGrid::choose_layout(const GridGeometry& g, std::span<const std::int64_t
     const double clamped = std::clamp(s, dmin, smax);
     return static_cast<int>(std::floor(2.0 * std::log2(clamped / dmin)));
   };
+  // Aspect levels: w / h = 2^k, k = 0 .. log2(kMaxAspect).
+  const int max_stretch = static_cast<int>(std::lround(std::log2(kMaxAspect)));
+  auto stretch_of = [&](std::size_t b) {
+    const double r = stream_ratio.empty() ? 1.0 : stream_ratio[b];
+    if (!(r > 1.0)) return 0;
+    return std::min(max_stretch, static_cast<int>(std::lround(std::log2(std::min(r, kMaxAspect)))));
+  };
   struct Run {
     double x0, x1;
-    int level;
+    int level, stretch;
   };
   std::vector<Run> runs;
   for (std::size_t b = 0; b < counts.size(); ++b) {
-    const int lv = level_of(counts[b]);
+    const int lv = level_of(counts[b]), st = stretch_of(b);
     const double x0 = b * bin, x1 = b + 1 == counts.size() ? g.lx : (b + 1) * bin;
-    if (!runs.empty() && runs.back().level == lv)
+    if (!runs.empty() && runs.back().level == lv && runs.back().stretch == st)
       runs.back().x1 = x1;
     else
-      runs.push_back({x0, x1, lv});
+      runs.push_back({x0, x1, lv, st});
   }
   auto size_of = [&](int lv) { return dmin * std::pow(2.0, 0.5 * lv); };
-  // A slab must hold at least one column of its own cell size: merge narrow runs into the
-  // neighbour with the finer cells (finer is always correct, coarser only faster).
+  // The cell width of a run (build_slabs' rule).
+  auto width_of = [&](const Run& r) {
+    const double cs = size_of(r.level), a = std::ldexp(1.0, r.stretch);
+    const double h = r.stretch > 0 ? std::max(cs / std::sqrt(a), dmin) : cs;
+    return cs * cs / h;
+  };
+  // A slab must hold at least one column of its own cell width: merge narrow runs into the
+  // neighbour with the finer cells (finer is always correct, coarser only faster), the less
+  // stretched of the two.
   for (bool merged = true; merged && runs.size() > 1;) {
     merged = false;
     for (std::size_t k = 0; k < runs.size(); ++k) {
-      if (runs[k].x1 - runs[k].x0 >= size_of(runs[k].level)) continue;
+      if (runs[k].x1 - runs[k].x0 >= width_of(runs[k])) continue;
       std::size_t into;
       if (k == 0)
         into = 1;
@@ -586,6 +615,7 @@ void CellGrid::choose_layout(const GridGeometry& g, std::span<const std::int64_t
       runs[into].x0 = std::min(runs[into].x0, runs[k].x0);
       runs[into].x1 = std::max(runs[into].x1, runs[k].x1);
       runs[into].level = std::min(runs[into].level, runs[k].level);
+      runs[into].stretch = std::min(runs[into].stretch, runs[k].stretch);
       runs.erase(runs.begin() + static_cast<std::ptrdiff_t>(k));
       merged = true;
       break;
@@ -593,10 +623,12 @@ void CellGrid::choose_layout(const GridGeometry& g, std::span<const std::int64_t
   }
   x_edges.clear();
   cell_sizes.clear();
+  aspects.clear();
   x_edges.push_back(0.0);
   for (const Run& r : runs) {
     x_edges.push_back(r.x1);
     cell_sizes.push_back(size_of(r.level));
+    aspects.push_back(std::ldexp(1.0, r.stretch));
   }
   x_edges.back() = g.lx;
 }

@@ -43,9 +43,11 @@ class CellGrid {
 
   /// Uniform grid: cells as close as possible to `cell_size` but never below the diameter.
   void build_uniform(const GridGeometry& g, double cell_size);
-  /// Slabs: boundaries along x (ascending, first 0, last lx) and a target cell size for each.
+  /// Slabs: boundaries along x (ascending, first 0, last lx) and a target cell size for each
+  /// (the side of a square cell of that area); `aspects` (empty: all 1) stretches a slab's
+  /// cells to width / height = aspect at the same area, the height never below a diameter.
   void build_slabs(const GridGeometry& g, std::span<const double> x_edges,
-                   std::span<const double> cell_sizes);
+                   std::span<const double> cell_sizes, std::span<const double> aspects = {});
 
   /// Slab layout for a density profile: counts per bin of width lx/bins, target disks per cell
   /// (<= 0: auto_occupancy of each bin's own packing fraction).
@@ -53,6 +55,17 @@ class CellGrid {
   static void choose_layout(const GridGeometry& g, std::span<const std::int64_t> counts,
                             double target_occupancy, std::vector<double>& x_edges,
                             std::vector<double>& cell_sizes);
+  /// The same with the gas's motion through the grid: per bin, the mean |v_x| over the mean
+  /// |v_y| of its disks in the grid frame (empty: 1 everywhere). A disk crosses cells of width
+  /// w and height h at |v_x|/w + |v_y|/h, least at w / h = <|v_x|>/<|v_y|> for a given area
+  /// (the occupancy, hence the pair tests, unchanged): gas streaming through the grid (ahead of
+  /// a shock, in the piston frame) gets cells stretched along x by that ratio, quantised to
+  /// powers of 2 up to kMaxAspect (aspects, one per slab).
+  static constexpr double kMaxAspect = 32.0;
+  static void choose_layout(const GridGeometry& g, std::span<const std::int64_t> counts,
+                            std::span<const double> stream_ratio, double target_occupancy,
+                            std::vector<double>& x_edges, std::vector<double>& cell_sizes,
+                            std::vector<double>& aspects);
 
   /// The target disks per cell that balances cell crossings against pair tests at packing
   /// fraction eta (fastest on bench_engine): ~3 at eta = 0.012, 1.1 at 0.1, below one (cells

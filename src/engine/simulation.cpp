@@ -158,14 +158,21 @@ void Simulation::regrid_profile(double bin) {
   const GridGeometry g{lx, box_.ly, box_.periodic_x, box_.periodic_y, diameter_};
   const auto nbins = std::max<std::size_t>(1, static_cast<std::size_t>(lx / bin));
   std::vector<std::int64_t> counts(nbins, 0);
+  // The gas's motion through the grid per bin: sum |v_x| and sum |v_y| in the grid frame.
+  std::vector<double> sum_vx(nbins, 0.0), sum_vy(nbins, 0.0);
   for (const Kin& a : kin_) {
     const auto b = std::clamp<std::int64_t>(static_cast<std::int64_t>(grid_x_at(a) / lx * nbins), 0,
                                             static_cast<std::int64_t>(nbins) - 1);
     ++counts[b];
+    sum_vx[b] += std::abs(a.vx - grid_u_);
+    sum_vy[b] += std::abs(a.vy);
   }
-  std::vector<double> edges, sizes;
-  CellGrid::choose_layout(g, counts, occupancy_, edges, sizes);
-  grid_.build_slabs(g, edges, sizes);
+  std::vector<double> ratio(nbins, 1.0);
+  for (std::size_t b = 0; b < nbins; ++b)
+    if (sum_vy[b] > 0) ratio[b] = sum_vx[b] / sum_vy[b];
+  std::vector<double> edges, sizes, aspects;
+  CellGrid::choose_layout(g, counts, ratio, occupancy_, edges, sizes, aspects);
+  grid_.build_slabs(g, edges, sizes, aspects);
   rebuilt_bin_ = bin;
   set_wall_reach();
   place_in_grid();

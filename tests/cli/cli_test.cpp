@@ -574,9 +574,11 @@ TEST_F(Cli, AFinishedRunIsNotOverwrittenWithoutOverwrite) {
 }
 
 TEST_F(Cli, InelasticCollapseStopsWithItsOwnExitCodeAndWritesNothing) {
-  // The case that ran forever: eps = 0.3 gas compressed at the piston collapses.
+  // The case that ran forever: eps = 0.3 gas compressed at the piston collapses (near 0.3 tau1
+  // after the piston starts; the run would last 1.5 tau1, so the collapse does not hang on one
+  // trajectory's timing).
   const Result r = run({"run", "--set", "system.n=3000", "--set", "run.thermalize=5", "--set",
-                        "run.piston_displacement=6", "--set", "collision.model=restitution",
+                        "run.piston_displacement=30", "--set", "collision.model=restitution",
                         "--set", "collision.restitution=0.3", "--out", "col"});
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_EQ(count_lines(r.err), 1u) << r.err;

@@ -28,8 +28,9 @@ namespace {
 struct Case {
   std::string name;
   GridGeometry g;
-  bool slabs;             // density-adapted layout from choose_layout
-  std::size_t bins = 64;  // density bins for choose_layout
+  bool slabs;              // density-adapted layout from choose_layout
+  std::size_t bins = 64;   // density bins for choose_layout
+  bool streaming = false;  // the dilute gas streams through the grid: stretched cells there
 };
 
 std::string describe(const Case& c) {
@@ -51,14 +52,32 @@ std::vector<std::int64_t> shock_profile(const GridGeometry& g, std::size_t bins)
   return counts;
 }
 
+// <|v_x|>/<|v_y|> per bin beside shock_profile: gas at rest in the dense part, streaming at
+// about 40 thermal speeds through the dilute part, a ramp between (stretched cells there).
+std::vector<double> stream_profile(std::size_t bins) {
+  std::vector<double> r(bins);
+  for (std::size_t b = 0; b < bins; ++b) {
+    const double x = (b + 0.5) / static_cast<double>(bins);
+    r[b] = x < 0.3 ? 1.0 : x < 0.5 ? 1.0 + (x - 0.3) * 200 : 40.0;
+  }
+  return r;
+}
+
 void build(CellGrid& grid, const Case& c) {
   if (!c.slabs) {
     grid.build_uniform(c.g, 1.7 * c.g.diameter);
     return;
   }
-  std::vector<double> edges, sizes;
-  CellGrid::choose_layout(c.g, shock_profile(c.g, c.bins), 1.0, edges, sizes);
-  grid.build_slabs(c.g, edges, sizes);
+  std::vector<double> edges, sizes, aspects;
+  CellGrid::choose_layout(c.g, shock_profile(c.g, c.bins),
+                          c.streaming ? stream_profile(c.bins) : std::vector<double>{}, 1.0, edges,
+                          sizes, aspects);
+  grid.build_slabs(c.g, edges, sizes, aspects);
+  if (c.streaming) {
+    const auto [lo, hi] = std::minmax_element(aspects.begin(), aspects.end());
+    ASSERT_EQ(*lo, 1.0) << c.name << ": the gas at rest must keep square cells";
+    ASSERT_GE(*hi, 16.0) << c.name << ": the streaming gas must get stretched cells";
+  }
   // The point of the slab cases: interfaces between slabs of different cell heights.
   std::set<std::int32_t> rows;
   for (const Slab& s : grid.slabs()) rows.insert(s.ny);
@@ -75,6 +94,7 @@ std::vector<Case> cases() {
       out.push_back({"uniform-tall", {4.0, 6.0, px == 1, py == 1, 0.1}, false});
       out.push_back({"slabs", {30.0, 2.0, px == 1, py == 1, 0.05}, true});
       out.push_back({"slabs-coarse", {8.0, 1.3, px == 1, py == 1, 0.09}, true, 8});
+      out.push_back({"slabs-streaming", {30.0, 2.0, px == 1, py == 1, 0.05}, true, 64, true});
     }
   return out;
 }
@@ -128,6 +148,50 @@ TEST(CellGrid, ChooseLayoutGivesValidSlabsFollowingTheDensity) {
   EXPECT_LT(sizes.front(), sizes.back());
   const double n_dense = 0.5 / (3.14159265358979 * g.diameter * g.diameter / 4);
   EXPECT_LE(sizes.front(), std::max(1.0001 * g.diameter, std::sqrt(1.0 / n_dense)) * (1 + 1e-9));
+}
+
+TEST(CellGrid, StreamingGasGetsCellsStretchedAlongTheStreamAtTheSameArea) {
+  // A disk crosses w x h cells at |v_x|/w + |v_y|/h: least at w/h = <|v_x|>/<|v_y|>. The
+  // layout stretches each slab by that ratio (powers of 2, at most kMaxAspect), keeps the area
+  // (so the pair tests per scan) of the square cell it would have had, and never goes below a
+  // diameter in height.
+  const GridGeometry g{30.0, 2.0, false, false, 0.05};
+  const auto counts = shock_profile(g, 64);
+  const auto ratio = stream_profile(64);
+  std::vector<double> edges, sizes, square_edges, square_sizes, aspects;
+  CellGrid::choose_layout(g, counts, ratio, 1.0, edges, sizes, aspects);
+  CellGrid::choose_layout(g, counts, 1.0, square_edges, square_sizes);
+  ASSERT_EQ(aspects.size(), sizes.size());
+  CellGrid grid;
+  grid.build_slabs(g, edges, sizes, aspects);
+  const auto& slabs = grid.slabs();
+  ASSERT_EQ(slabs.size(), sizes.size());
+  double stretched_area = 0;
+  for (std::size_t k = 0; k < slabs.size(); ++k) {
+    const Slab& s = slabs[k];
+    // The slab's own stream ratio: its bins' (all equal within a run up to quantisation).
+    const auto b = static_cast<std::size_t>(0.5 * (s.x0 + s.x1) / g.lx * 64);
+    const double want = std::min(ratio[b], CellGrid::kMaxAspect);
+    EXPECT_LE(aspects[k], want * std::sqrt(2.0) * (1 + 1e-12)) << "slab " << k;
+    EXPECT_GE(aspects[k], want / std::sqrt(2.0) * (1 - 1e-12)) << "slab " << k;
+    EXPECT_GE(s.hy, g.diameter) << "slab " << k;
+    EXPECT_GE(s.wx, g.diameter) << "slab " << k;
+    const double target_area = sizes[k] * sizes[k];
+    if (s.hy > 1.0001 * g.diameter * 1.01 && s.nx > 1 && s.ny > 1) {
+      // Integer cell counts round each side by less than one cell: area within the product.
+      const double tol = (1.0 + s.wx / (s.x1 - s.x0)) * (1.0 + s.hy / g.ly);
+      EXPECT_LE(s.wx * s.hy, target_area * tol) << "slab " << k;
+      EXPECT_GE(s.wx * s.hy, target_area / tol) << "slab " << k;
+    }
+    if (aspects[k] > 1) stretched_area += (s.x1 - s.x0) * g.ly;
+  }
+  EXPECT_GT(stretched_area, 0.4 * g.lx * g.ly) << "the streaming half was not stretched";
+  // Without a stream the layout is the square one, bit for bit.
+  std::vector<double> e2, s2, a2;
+  CellGrid::choose_layout(g, counts, std::vector<double>(64, 1.0), 1.0, e2, s2, a2);
+  EXPECT_EQ(e2, square_edges);
+  EXPECT_EQ(s2, square_sizes);
+  EXPECT_TRUE(std::all_of(a2.begin(), a2.end(), [](double a) { return a == 1.0; }));
 }
 
 TEST(CellGrid, ChooseLayoutMergesBinsNarrowerThanACell) {
