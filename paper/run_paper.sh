@@ -89,7 +89,9 @@ for sw in hugoniot velocity; do maybe_spawn sweep "$sw" "$(each)"; done
 drain
 rm -rf "$THERMAL"  # every shock run is done
 # Homogeneous cooling: tau_clust at eta 0.05-0.25 for each eps (N = 10,000; about a second each).
-if "$HS" config | grep -Eq '^# what to simulate.*Allowed: one of .*\bcooling\b'; then
+# (The config text is read whole before grep: `HS config | grep -q` under pipefail failed at
+# random, as grep's early exit could kill the writer with SIGPIPE, and a FULL run skipped cooling.)
+if grep -Eq '^# what to simulate.*Allowed: one of .*\bcooling\b' <<<"$("$HS" config)"; then
   cool() {
     log "cooling eta=$1 eps=$2"
     local d="$ROOT/cooling/eta$1_eps$2"
