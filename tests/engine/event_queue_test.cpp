@@ -52,6 +52,14 @@ class Reference {
     for (const auto& [id, t] : old) set(id, t - dt);
   }
   const std::map<std::int32_t, double>& all() const { return time_; }
+  /// The id of the smallest (time, id): the one the engine's order pops first.
+  std::int32_t first_id() const { return order_.empty() ? -1 : order_.begin()->second; }
+  void permute(const std::vector<std::int32_t>& new_of_old) {
+    std::map<std::int32_t, double> old;
+    old.swap(time_);
+    order_.clear();
+    for (const auto& [id, t] : old) set(new_of_old[id], t);
+  }
 
  private:
   std::map<std::int32_t, double> time_;
@@ -233,6 +241,66 @@ TEST(CalendarQueue, RandomTrafficWithShiftMatchesReference) {
     while (!ref.empty()) {
       ASSERT_TRUE(top_matches(q, ref));
       const std::int32_t id = q.top();
+      q.update(id, kNever);
+      ref.erase(id);
+    }
+    EXPECT_EQ(q.top(), -1);
+  }
+}
+
+TEST(CalendarQueue, PopsInTimeThenIdOrderThroughPermutesAndShifts) {
+  // The engine's determinism needs more than "a smallest key": equal keys pop in id order, and
+  // a relabelling of the ids (the engine's spatial re-sort) or a clock rebase keeps that order.
+  // Ties are frequent here (keys on a coarse grid of times).
+  for (std::uint64_t seed : {7u, 8u}) {
+    std::mt19937_64 rng(seed);
+    const std::int32_t n = 1500;
+    CalendarQueue q;
+    q.reset(n, 0.0, seed == 7 ? 1e-3 : 0.3);
+    Reference ref;
+    double clock = 0.0;
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::uniform_int_distribution<std::int32_t> pick(0, n - 1);
+    auto key = [&] {  // on a grid of 1/64: many exact ties, some far ahead (overflow)
+      const double ahead = u(rng) < 0.1 ? 200.0 * u(rng) : 4.0 * u(rng);
+      return std::floor((clock + ahead) * 64.0) / 64.0;
+    };
+    std::vector<std::int32_t> perm(n);
+    int permutes = 0;
+    for (int step = 0; step < 200000; ++step) {
+      const double r = u(rng);
+      if (r < 0.3) {
+        const std::int32_t id = pick(rng);
+        const double t = u(rng) < 0.05 ? kNever : key();
+        q.update(id, t);
+        ref.set(id, t);
+      } else if (r < 0.9990) {
+        const std::int32_t id = q.top();
+        ASSERT_EQ(id, ref.first_id()) << "seed " << seed << " step " << step;
+        if (id >= 0) {
+          clock = std::max(clock, q.time(id));
+          const double t = key();
+          q.update(id, t);
+          ref.set(id, t);
+        }
+      } else if (r < 0.9996) {
+        for (std::int32_t k = 0; k < n; ++k) perm[k] = k;
+        std::shuffle(perm.begin(), perm.end(), rng);
+        q.permute(perm);
+        ref.permute(perm);
+        ++permutes;
+      } else {
+        const double dt = std::floor(clock * u(rng));  // whole tau1: the key grid is kept
+        q.shift(dt);
+        ref.shift(dt);
+        clock -= dt;
+      }
+      ASSERT_EQ(q.size(), ref.size()) << "seed " << seed << " step " << step;
+    }
+    EXPECT_GT(permutes, 20);
+    while (!ref.empty()) {
+      const std::int32_t id = q.top();
+      ASSERT_EQ(id, ref.first_id());
       q.update(id, kNever);
       ref.erase(id);
     }
