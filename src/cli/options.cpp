@@ -1,5 +1,7 @@
 #include "cli/options.hpp"
 
+#include <filesystem>
+
 namespace hardshock {
 
 bool ArgWalk::option(std::string_view name) {
@@ -48,6 +50,14 @@ unsigned parse_jobs(const std::string& v) {
   } catch (...) {
     throw UsageError("option --jobs = " + v + " is out of range: allowed an integer in [1, 1024]");
   }
+}
+
+const std::string& check_thermal_cache_dir(const std::string& v) {
+  namespace fs = std::filesystem;
+  if (fs::exists(v) && !fs::is_directory(v))
+    throw UsageError("option --thermal-cache = " + v +
+                     " is not a directory: allowed a directory (created if missing)");
+  return v;
 }
 
 }  // namespace hardshock

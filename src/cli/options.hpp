@@ -54,6 +54,9 @@ struct ConfigArgs {
 
 /// The value of --jobs: an integer in [1, 1024] (else a UsageError).
 unsigned parse_jobs(const std::string& v);
+/// The value of --thermal-cache: a directory, or a path where none exists yet (created at the
+/// first save); an existing file is a UsageError.
+const std::string& check_thermal_cache_dir(const std::string& v);
 
 /// Runs a command's `body` (returning its exit code); a ConfigError or UsageError it throws is
 /// the one-line message "hardshock: <what>" on `err` and exit code 2.

@@ -142,12 +142,8 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
       }
     }
     opt.progress = parallel::rank() == 0 ? parse_progress(progress) : ProgressMode::Off;
-    if (!thermal_dir.empty()) {
-      if (std::filesystem::exists(thermal_dir) && !std::filesystem::is_directory(thermal_dir))
-        throw UsageError("option --thermal-cache = " + thermal_dir +
-                         " is not a directory: allowed a directory (created if missing)");
-      opt.thermal_cache = &thermal.emplace(thermal_dir);
-    }
+    if (!thermal_dir.empty())
+      opt.thermal_cache = &thermal.emplace(check_thermal_cache_dir(thermal_dir));
     if (!resume.empty()) {
       if (overwrite)
         throw UsageError(

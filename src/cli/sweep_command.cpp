@@ -83,12 +83,7 @@ int sweep_command(const std::vector<std::string>& args, std::ostream& out, std::
         throw a.unknown("sweep");
       }
     }
-    if (!thermal_dir.empty()) {
-      if (fs::exists(thermal_dir) && !fs::is_directory(thermal_dir))
-        throw UsageError("option --thermal-cache = " + thermal_dir +
-                         " is not a directory: allowed a directory (created if missing)");
-      thermal.emplace(thermal_dir);
-    }
+    if (!thermal_dir.empty()) thermal.emplace(check_thermal_cache_dir(thermal_dir));
     const auto eq = vary.find('=');
     if (vary.empty() || eq == std::string::npos || eq == 0 || eq + 1 == vary.size())
       throw UsageError("option --vary = '" + vary + "' is not KEY=V1,V2,...");

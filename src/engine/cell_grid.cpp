@@ -18,6 +18,16 @@ double interval_gap(double a0, double a1, double b0, double b1) {
   return std::max(0.0, std::max(a0, b0) - std::min(a1, b1));
 }
 
+// The target cell of a slab: the area of a square of side cs, stretched to width / height =
+// aspect (>= 1), the height at least dmin (build_slabs builds it, choose_layout plans with it).
+struct CellShape {
+  double w, h;
+};
+CellShape cell_shape(double cs, double aspect, double dmin) {
+  const double h = aspect > 1.0 ? std::max(cs / std::sqrt(aspect), dmin) : cs;
+  return {cs * cs / h, h};
+}
+
 }  // namespace
 
 void CellGrid::build_uniform(const GridGeometry& g, double cell_size) {
@@ -40,11 +50,10 @@ void CellGrid::build_slabs(const GridGeometry& g, std::span<const double> x_edge
     s.x0 = x_edges[k];
     s.x1 = x_edges[k + 1];
     const double cs = std::max(cell_sizes[k], dmin);
-    // Width cs sqrt(a), height cs / sqrt(a) (same area), the height at least dmin.
-    const double a = aspects.empty() ? 1.0 : std::clamp(aspects[k], 1.0, kMaxAspect);
-    const double h = a > 1.0 ? std::max(cs / std::sqrt(a), dmin) : cs, w = cs * cs / h;
-    s.nx = std::max<std::int32_t>(1, static_cast<std::int32_t>(std::floor((s.x1 - s.x0) / w)));
-    s.ny = std::max<std::int32_t>(1, static_cast<std::int32_t>(std::floor(g.ly / h)));
+    const CellShape c =
+        cell_shape(cs, aspects.empty() ? 1.0 : std::clamp(aspects[k], 1.0, kMaxAspect), dmin);
+    s.nx = std::max<std::int32_t>(1, static_cast<std::int32_t>(std::floor((s.x1 - s.x0) / c.w)));
+    s.ny = std::max<std::int32_t>(1, static_cast<std::int32_t>(std::floor(g.ly / c.h)));
     s.wx = (s.x1 - s.x0) / s.nx;
     s.hy = g.ly / s.ny;
     if (s.wx < g.diameter * (kMinCellOverDiameter - 1e-9) && cell_sizes.size() > 1)
@@ -572,11 +581,10 @@ void CellGrid::choose_layout(const GridGeometry& g, std::span<const std::int64_t
     return static_cast<int>(std::floor(2.0 * std::log2(clamped / dmin)));
   };
   // Aspect levels: w / h = 2^k, k = 0 .. log2(kMaxAspect).
-  const int max_stretch = static_cast<int>(std::lround(std::log2(kMaxAspect)));
   auto stretch_of = [&](std::size_t b) {
     const double r = stream_ratio.empty() ? 1.0 : stream_ratio[b];
     if (!(r > 1.0)) return 0;
-    return std::min(max_stretch, static_cast<int>(std::lround(std::log2(std::min(r, kMaxAspect)))));
+    return static_cast<int>(std::lround(std::log2(std::min(r, kMaxAspect))));
   };
   struct Run {
     double x0, x1;
@@ -592,11 +600,8 @@ void CellGrid::choose_layout(const GridGeometry& g, std::span<const std::int64_t
       runs.push_back({x0, x1, lv, st});
   }
   auto size_of = [&](int lv) { return dmin * std::pow(2.0, 0.5 * lv); };
-  // The cell width of a run (build_slabs' rule).
   auto width_of = [&](const Run& r) {
-    const double cs = size_of(r.level), a = std::ldexp(1.0, r.stretch);
-    const double h = r.stretch > 0 ? std::max(cs / std::sqrt(a), dmin) : cs;
-    return cs * cs / h;
+    return cell_shape(size_of(r.level), std::ldexp(1.0, r.stretch), dmin).w;
   };
   // A slab must hold at least one column of its own cell width: merge narrow runs into the
   // neighbour with the finer cells (finer is always correct, coarser only faster), the less

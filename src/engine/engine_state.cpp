@@ -15,7 +15,8 @@ EngineState Simulation::save_state() const {
 
 EngineState Simulation::save_state_for_rebuild() const {
   if (rebuild_pending_)
-    throw std::logic_error("Simulation::save_state: a restored state awaits its grid rebuild");
+    throw std::logic_error(
+        "Simulation::save_state_for_rebuild: a restored state awaits its grid rebuild");
   EngineState s;
   const std::size_t n = kin_.size();
   s.n = n;

@@ -55,8 +55,9 @@ bool post_thermal(const std::string& key) {
   return false;
 }
 
-template <class Ar>
-void serialize_entry(Ar& ar, std::uint64_t& cls, std::uint64_t& seed, ThermalEntry& e) {
+// Both ways: Ar an InArchive with U, E non-const, or an OutArchive with them const.
+template <class Ar, class U, class E>
+void serialize_entry(Ar& ar, U& cls, U& seed, E& e) {
   auto& m = e.thermalized.moments;
   ar(cls, seed, e.engine, e.thermalized.kinetic_energy, m.temperature, m.kurtosis,
      m.kurtosis_stderr, e.thermalized.collisions);
@@ -103,9 +104,7 @@ void ThermalCache::save(std::uint64_t thermal_class, std::uint64_t seed,
   const auto p = path(thermal_class, seed);
   std::filesystem::create_directories(p.parent_path());
   io::OutArchive ar;
-  ThermalEntry copy = e;  // serialize_entry takes its arguments by reference, for both ways
-  std::uint64_t cls = thermal_class, s = seed;
-  serialize_entry(ar, cls, s, copy);
+  serialize_entry(ar, thermal_class, seed, e);
   io::write_archive_file(p, kTag, ar.bytes());
 }
 

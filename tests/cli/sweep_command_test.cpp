@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "../checkpoint_helpers.hpp"
+
 namespace hardshock {
 namespace {
 namespace fs = std::filesystem;
@@ -19,14 +21,22 @@ int sweep(const std::vector<std::string>& args, std::string* err_text = nullptr)
   return rc;
 }
 
-TEST(Sweep, RunsEachPointOnceAndWritesTheTable) {
-  const fs::path dir = fs::temp_directory_path() / "hardshock_sweep_test";
+// A fresh directory under the temp dir holding the sweep's base config, DIR/base.toml.
+fs::path fresh_sweep_dir(const char* name, const std::string& base_toml) {
+  const fs::path dir = fs::temp_directory_path() / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
+  std::ofstream(dir / "base.toml") << base_toml;
+  return dir;
+}
+
+TEST(Sweep, RunsEachPointOnceAndWritesTheTable) {
+  const fs::path dir =
+      fresh_sweep_dir("hardshock_sweep_test",
+                      "scenario = \"shock\"\n[system]\nn = 2000\n[run]\nthermalize = "
+                      "1.0\npiston_displacement = 12.0\n"
+                      "[collision]\nthreshold = 10.0\n");
   const fs::path cfg = dir / "base.toml";
-  std::ofstream(cfg) << "scenario = \"shock\"\n[system]\nn = 2000\n[run]\nthermalize = "
-                        "1.0\npiston_displacement = 12.0\n"
-                        "[collision]\nthreshold = 10.0\n";
   const std::vector<std::string> args = {cfg.string(), "--vary", "piston.speed=1,12", "--out",
                                          (dir / "out").string()};
   ASSERT_EQ(sweep(args), 0);
@@ -56,12 +66,11 @@ TEST(Sweep, RunsEachPointOnceAndWritesTheTable) {
 TEST(Sweep, TheThermalCacheLeavesEveryPointUnchanged) {
   // Two points of one gas thermalize each realization once between them
   // (scenario/thermal_cache.hpp); each point's files are those of the sweep without the cache.
-  const fs::path dir = fs::temp_directory_path() / "hardshock_sweep_cache_test";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir =
+      fresh_sweep_dir("hardshock_sweep_cache_test",
+                      "scenario = \"shock\"\n[system]\nn = 1500\n[run]\nthermalize = "
+                      "1.0\npiston_displacement = 10.0\nrealizations = 2\n");
   const fs::path cfg = dir / "base.toml";
-  std::ofstream(cfg) << "scenario = \"shock\"\n[system]\nn = 1500\n[run]\nthermalize = "
-                        "1.0\npiston_displacement = 10.0\nrealizations = 2\n";
   auto args = [&](const char* out) {
     return std::vector<std::string>{
         cfg.string(), "--vary", "piston.speed=8,12", "--out", (dir / out).string(), "--jobs", "2"};
@@ -74,17 +83,13 @@ TEST(Sweep, TheThermalCacheLeavesEveryPointUnchanged) {
   for (const auto& e : fs::recursive_directory_iterator(dir / "cache"))
     entries += e.is_regular_file();
   EXPECT_EQ(entries, 2u) << "one entry per realization, shared by the two points";
-  auto bytes = [](const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-  };
   for (const char* point : {"piston.speed=8", "piston.speed=12"})
     for (const char* f : {"fields.h5", "snapshots.h5"})
-      EXPECT_EQ(bytes(dir / "plain" / point / f), bytes(dir / "cached" / point / f))
+      EXPECT_EQ(testing::slurp(dir / "plain" / point / f),
+                testing::slurp(dir / "cached" / point / f))
           << point << "/" << f;
-  EXPECT_EQ(bytes(dir / "plain" / "sweep.h5"), bytes(dir / "cached" / "sweep.h5"));
+  EXPECT_EQ(testing::slurp(dir / "plain" / "sweep.h5"),
+            testing::slurp(dir / "cached" / "sweep.h5"));
   fs::remove_all(dir);
 }
 
