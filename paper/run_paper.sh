@@ -6,8 +6,8 @@
 #                               2 realizations for the headline, 4 per cooling run, 1 for every
 #                               other run (under 15 minutes on 2 cores)
 #   FULL=1 paper/run_paper.sh   the paper's 50-realization ensembles
-# Runs with fewer realizations than JOBS run side by side (JOBS at a time, --jobs 1 each); the
-# outputs do not depend on --jobs, so this only changes the wall time.
+# The shock runs' realizations share one pool of JOBS threads (`hardshock batch`); the outputs
+# do not depend on JOBS, so it only changes the wall time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 HS=${HS:-build/bin/hardshock}
@@ -16,7 +16,8 @@ RESULTS=${RESULTS:-paper/results}  # the reduced results, committed
 FIGS=${FIGS:-paper/figures}
 JOBS=${JOBS:-2}
 FULL=${FULL:-0}
-# Checkpoint cadence (wall seconds) of the shock and cooling runs: on by default in FULL mode, so
+UPS=1,2,3,5,10,15,20,25,30  # the sweeps' piston speeds (u_rms1)
+# Checkpoint cadence (wall seconds) of the cooling runs: on by default in FULL mode, so
 # a killed `make paper FULL=1` resumes each unfinished run from its checkpoint when rerun.
 if [ "$FULL" = 1 ]; then CKPT=${CKPT:-300}; else CKPT=${CKPT:-0}; fi
 PY=/usr/bin/python3
@@ -28,65 +29,55 @@ log() { printf '[paper] %s\n' "$*" >&2; }
 # realizations: the paper's 50 in FULL mode, else the quick count given.
 real() { if [ "$FULL" = 1 ]; then echo 50; else echo "$1"; fi; }
 
-shock() {  # name toml quick_realizations jobs [--set ...]
-  local name=$1 toml=$2 q=$3 j=$4
-  shift 4
-  log "run $name"
-  if [ -f "$ROOT/$name/checkpoint/config.toml" ]; then
-    "$HS" run --resume "$ROOT/$name" --jobs "$j" --progress=lines --thermal-cache "$THERMAL" >/dev/null
-  else
-    "$HS" run "paper/$toml" --out "$ROOT/$name" --skip-if-done --overwrite --jobs "$j" \
-      --progress=lines --thermal-cache "$THERMAL" --set run.realizations="$(real "$q")" \
-      --set run.checkpoint_interval="$CKPT" "$@" >/dev/null
-  fi
-  if [ ! -f "$ROOT/$name/analysis.json" ] || [ "$ROOT/$name/fields.h5" -nt "$ROOT/$name/analysis.json" ] ||
-    [ "$HS" -nt "$ROOT/$name/analysis.json" ]; then
-    "$HS" analyze "$ROOT/$name" >/dev/null
-  fi
-}
-
-# At most JOBS background tasks at a time; a failed task fails the script at the end.
-PIDS=()
-FAILED=0
-spawn() {
-  while [ "$(jobs -rp | wc -l)" -ge "$JOBS" ]; do wait -n || FAILED=1; done
-  "$@" &
-  PIDS+=($!)
-}
-drain() {
-  local p
-  for p in "${PIDS[@]}"; do wait "$p" || FAILED=1; done
-  PIDS=()
-  if [ "$FAILED" != 0 ]; then log "a run failed (see above)"; exit 1; fi
-}
-# Threads per run: all of them for an ensemble, else one run per core side by side.
-each() { if [ "$FULL" = 1 ]; then echo "$JOBS"; else echo 1; fi; }
-maybe_spawn() { if [ "$FULL" = 1 ]; then "$@"; else spawn "$@"; fi; }
-
-shock headline headline.toml 2 "$JOBS"
-for pair in "10 5" "20 10" "40 20"; do
-  set -- $pair
-  maybe_spawn shock "eq_ratio_up$1_us$2" "eq_ratio_up$1_us$2.toml" 1 "$(each)"
-done
-for r in 1.0 1.5 2.0 2.5 3.0; do
-  for e in 0.80 0.90 0.95; do
-    maybe_spawn shock "grid_r${r}_eps${e}" "grid_r${r}_eps${e}.toml" 1 "$(each)"
+# Every shock run and every sweep point in one batch (`hardshock batch`, src/cli/batch_command.cpp):
+# runs that differ only in where they end and what they observe share their trajectories (the
+# grid runs at eps 0.95 and 0.90 with the Hugoniot and D(u_p) points at the same u_p; the
+# headline with grid_r2.0_eps0.95 and eq_ratio_up20_us10), each writing what it writes alone,
+# and the realizations of all runs share one pool of JOBS threads. Finished runs of the same
+# config are kept; a batch keeps no checkpoints (a killed one, rerun, redoes the unfinished runs).
+SHOCKS=(headline)
+PLAN=$ROOT/.plan
+{
+  echo "paper/headline.toml --set run.realizations=$(real 2) --out $ROOT/headline"
+  for pair in "10 5" "20 10" "40 20"; do
+    set -- $pair
+    SHOCKS+=("eq_ratio_up$1_us$2")
+    echo "paper/eq_ratio_up$1_us$2.toml --set run.realizations=$(real 1) --out $ROOT/eq_ratio_up$1_us$2"
   done
+  for r in 1.0 1.5 2.0 2.5 3.0; do
+    for e in 0.80 0.90 0.95; do
+      SHOCKS+=("grid_r${r}_eps${e}")
+      echo "paper/grid_r${r}_eps${e}.toml --set run.realizations=$(real 1) --out $ROOT/grid_r${r}_eps${e}"
+    done
+  done
+  # Hugoniot (eps = 0.95) and D(u_p) (eps = 0.90): u_p/u* from 0.1 to 3 with u* = 10; each point
+  # as `hardshock sweep --vary piston.speed=...` resolves it (the sweeps below find them done).
+  for sw in hugoniot velocity; do
+    for up in ${UPS//,/ }; do
+      echo "paper/$sw.toml --set run.realizations=$(real 1) --set piston.speed=$up --set scenario=shock --out $ROOT/$sw/piston.speed=$up"
+    done
+  done
+} >"$PLAN"
+log "batch: ${#SHOCKS[@]} shock runs and the sweep points"
+"$HS" batch "$PLAN" --overwrite --jobs "$JOBS" --progress=lines --thermal-cache "$THERMAL" >/dev/null
+rm -f "$PLAN"
+for name in "${SHOCKS[@]}"; do
+  d=$ROOT/$name
+  if [ ! -f "$d/analysis.json" ] || [ "$d/fields.h5" -nt "$d/analysis.json" ] || [ "$HS" -nt "$d/analysis.json" ]; then
+    log "analyze $name"
+    "$HS" analyze "$d" >/dev/null
+  fi
 done
-drain
-# Hugoniot (eps = 0.95) and D(u_p) (eps = 0.90): u_p/u* from 0.1 to 3 with u* = 10.
-UPS=1,2,3,5,10,15,20,25,30
-sweep() {  # finished points are reused; an unchanged sweep.csv keeps its time (figures are kept)
+sweep() {  # the points are done above; an unchanged sweep.csv keeps its time (figures are kept)
   local csv="$ROOT/$1/sweep.csv" prev="$ROOT/$1/.sweep.csv.prev"
   log "sweep $1"
   if [ -f "$csv" ]; then cp -p "$csv" "$prev"; fi
   "$HS" sweep "paper/$1.toml" --overwrite --vary piston.speed=$UPS --set run.realizations="$(real 1)" \
-    --out "$ROOT/$1" --jobs "$2" --thermal-cache "$THERMAL" >/dev/null
+    --out "$ROOT/$1" --jobs "$JOBS" --thermal-cache "$THERMAL" >/dev/null
   if [ -f "$prev" ] && cmp -s "$csv" "$prev"; then touch -r "$prev" "$csv"; fi
   rm -f "$prev"
 }
-for sw in hugoniot velocity; do maybe_spawn sweep "$sw" "$(each)"; done
-drain
+for sw in hugoniot velocity; do sweep "$sw"; done
 rm -rf "$THERMAL"  # every shock run is done
 # Homogeneous cooling: tau_clust at eta 0.05-0.25 for each eps (N = 10,000; about a second each).
 # (The config text is read whole before grep: `HS config | grep -q` under pipefail failed at

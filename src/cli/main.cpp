@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cli/analyze_command.hpp"
+#include "cli/batch_command.hpp"
 #include "cli/config_command.hpp"
 #include "cli/export_command.hpp"
 #include "cli/hydro_command.hpp"
@@ -31,6 +32,10 @@ commands:
   sweep CONFIG --vary KEY=V1,V2,... [--set ...] [--out DIR] [--jobs J]
                        one shock ensemble per value, resumable; table of end states, D and
                        theory (DIR/sweep.csv, DIR/sweep.h5)
+  batch PLAN [--jobs J] [--thermal-cache DIR]
+                       many runs from a plan file, one per line; shock runs that differ only
+                       in where they end and what they observe share their trajectories; see
+                       `hardshock batch --help`
   analyze DIR [--xi X1,X2,...] [--interval DT]
                        characteristics, particle paths, relaxation times, pull-back and the
                        instability verdict of a shock run (DIR/analysis.h5, DIR/analysis.json)
@@ -94,6 +99,7 @@ int dispatch(const std::vector<std::string>& args) {
         {"reduce", hardshock::reduce_command},
         {"merge", hardshock::merge_command},
         {"sweep", hardshock::sweep_command},
+        {"batch", hardshock::batch_command},
         {"theory", hardshock::theory_command},
         {"hydro", hardshock::hydro_command},
         {"compare", hardshock::compare_command},

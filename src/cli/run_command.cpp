@@ -68,7 +68,16 @@ larger restitution), 130 / 143 stopped by SIGINT / SIGTERM with a checkpoint (co
 --resume DIR).
 )";
 
-namespace {
+nlohmann::json complete_run_dir(const Config& cfg, std::int64_t first, std::int64_t end,
+                                io::OutputDir& dir, nlohmann::json summary) {
+  summary["seed"] = cfg.integer("run.seed");
+  summary["realizations_range"] = {first, end};
+  summary["provenance"] = io::provenance_json(cfg.to_toml(false));
+  io::write_text_atomic(dir.file("config.toml"), cfg.to_toml(false));
+  io::write_text_atomic(dir.file("summary.json"), summary.dump(2) + "\n");
+  dir.keep();
+  return summary;
+}
 
 ProgressMode parse_progress(const std::string& v) {
   ProgressBoard::instance().set_lines_gap(30.0);
@@ -89,6 +98,8 @@ ProgressMode parse_progress(const std::string& v) {
   throw UsageError("option --progress = " + v +
                    " is not allowed: allowed auto, lines, lines:SECONDS (0 to 1e6), off");
 }
+
+namespace {
 
 /// A finished run (summary.json) in `dir` is never replaced silently.
 void refuse_finished(const std::string& dir, bool overwrite, const char* command) {
@@ -250,13 +261,8 @@ int execute(const Config& cfg, RunOptions opt, const std::string& out_dir,
     dir.keep();
     return 0;
   }
-  nlohmann::json s = std::move(summary);
-  s["seed"] = cfg.integer("run.seed");
-  s["realizations_range"] = {opt.first_realization, opt.end_realization};
-  s["provenance"] = io::provenance_json(cfg.to_toml(false));
-  io::write_text_atomic(dir.file("config.toml"), cfg.to_toml(false));
-  io::write_text_atomic(dir.file("summary.json"), s.dump(2) + "\n");
-  dir.keep();
+  const nlohmann::json s =
+      complete_run_dir(cfg, opt.first_realization, opt.end_realization, dir, std::move(summary));
   if (ck) fs::remove_all(ckdir);  // the run is complete: nothing left to resume
   const double problems = s.value("overlap_problems", 0.0);
   if (problems > 0) {

@@ -11,6 +11,7 @@
 
 #include "analysis/end_state.hpp"
 #include "cli/options.hpp"
+#include "cli/run_command.hpp"
 #include "io/atomic_file.hpp"
 #include "io/config.hpp"
 #include "io/hdf5.hpp"
@@ -131,7 +132,6 @@ int sweep_command(const std::vector<std::string>& args, std::ostream& out, std::
     for (std::size_t q = 0; q < points.size(); ++q) {
       const Config& c = points[q];
       const fs::path dir = fs::path(out_dir) / (key + "=" + values[q]);
-      const std::string resolved = c.to_toml(false);
       // Rank 0 decides (all MPI ranks must agree whether to run the point).
       const bool done =
           parallel::broadcast(fs::exists(dir / "summary.json") && fs::exists(dir / "config.toml") &&
@@ -151,11 +151,7 @@ int sweep_command(const std::vector<std::string>& args, std::ostream& out, std::
           od.keep();
           continue;
         }
-        s["seed"] = c.integer("run.seed");
-        s["provenance"] = io::provenance_json(resolved);
-        io::write_text_atomic(od.file("config.toml"), resolved);
-        io::write_text_atomic(od.file("summary.json"), s.dump(2) + "\n");
-        od.keep();
+        complete_run_dir(c, 0, c.integer("run.realizations"), od, std::move(s));
       } else {
         if (parallel::rank() != 0) continue;
         err << "hardshock sweep: " << key << " = " << values[q] << " already done\n";
