@@ -13,6 +13,7 @@
 
 #include "bindings.hpp"
 #include "cli/analyze_command.hpp"
+#include "cli/batch_command.hpp"
 #include "cli/run_command.hpp"
 #include "io/config.hpp"
 
@@ -78,21 +79,27 @@ PYBIND11_MODULE(_core, m) {
     }
   });
 
-  m.def(
-      "run_command",
-      [](const std::vector<std::string>& args) {
-        int rc = 0;
-        {
-          py::gil_scoped_release release;
-          rc = run_command(args, std::cout, std::cerr);
-          std::cout.flush();
-          std::cerr.flush();
-        }
-        return rc;
-      },
-      py::arg("args"),
-      "Runs `hardshock run ARGS...` in this process, exactly as the CLI (stdout/stderr are the "
-      "process's own); returns its exit code. hardshock.run() calls it in a child process.");
+  // A CLI command run in this process on the process's own stdout/stderr, without the GIL;
+  // returns its exit code.
+  using Command = int (*)(const std::vector<std::string>&, std::ostream&, std::ostream&);
+  auto in_process = [](Command command) {
+    return [command](const std::vector<std::string>& args) {
+      int rc = 0;
+      {
+        py::gil_scoped_release release;
+        rc = command(args, std::cout, std::cerr);
+        std::cout.flush();
+        std::cerr.flush();
+      }
+      return rc;
+    };
+  };
+  m.def("run_command", in_process(run_command), py::arg("args"),
+        "Runs `hardshock run ARGS...` in this process, exactly as the CLI (stdout/stderr are the "
+        "process's own); returns its exit code. hardshock.run() calls it in a child process.");
+  m.def("batch_command", in_process(batch_command), py::arg("args"),
+        "Runs `hardshock batch ARGS...` in this process, exactly as the CLI; returns its exit "
+        "code. hardshock.batch() calls it in a child process.");
   m.def(
       "analyze_command",
       [](const std::vector<std::string>& args) {

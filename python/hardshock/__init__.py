@@ -13,9 +13,9 @@ tau1 = lambda1/u_rms1, temperatures T = u_rms^2/2 (T1 = 1/2); fields scaled by t
 """
 from ._config import config_keys, schema as config_schema
 from ._native import core as _core
-from ._runs import Run, load, run
+from ._runs import Run, batch, load, run
 from . import theory
 from .simulation import Simulation
 
 __version__: str = _core.version
-__all__ = ["run", "load", "Run", "Simulation", "theory", "config_keys", "config_schema"]
+__all__ = ["run", "batch", "load", "Run", "Simulation", "theory", "config_keys", "config_schema"]

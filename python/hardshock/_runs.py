@@ -9,7 +9,7 @@ import sys
 import tempfile
 import tomllib
 from pathlib import Path
-from typing import Any, Optional, Union
+from typing import Any, Mapping, Optional, Sequence, Union
 
 from ._config import ConfigLike, assignments
 from ._native import core
@@ -257,7 +257,60 @@ def run(config: ConfigLike = None, *, jobs: int = 1, out: Optional[PathLike] = N
     raise RuntimeError(err.strip() or line)
 
 
-def _child(args: list[str], out_dir: Path, before: Optional[set]) -> tuple[int, str]:
+def batch(runs: Sequence[Mapping[str, Any]], *, jobs: int = 1,
+          thermal_cache: Optional[PathLike] = None) -> list[Run]:
+    """Makes several runs exactly as ``hardshock batch`` does and returns them, in order.
+
+    runs: one mapping per run: ``out`` (its directory, required), ``config`` (as run()'s config:
+        None, a TOML file or a mapping) and config keys as run()'s overrides, e.g.
+        ``[{"config": "paper/headline.toml", "out": "runs/h"},
+        {"config": "paper/hugoniot.toml", "out": "runs/p20", "piston_speed": 20,
+        "scenario": "shock"}]``.
+    jobs: threads, shared by the realizations of all the runs (outputs are the same for any).
+    thermal_cache: as for run().
+
+    Shock runs that differ only in where they end and what they observe (duration, piston path,
+    stop on the front, realization count, sampling, observables) make each realization's
+    trajectory once between them; every run writes what ``hardshock.run`` writes for it, byte for
+    byte but for the wall clock. A directory already holding a finished run of the same config is
+    kept. Bad input raises ValueError with the CLI's one line (nothing is written); a run that
+    failed or collapsed raises RuntimeError (the runs finished before it are kept). Ctrl-C stops
+    the batch: the runs it finished are kept, the others are not written.
+    """
+    import shlex
+
+    if isinstance(jobs, bool) or not isinstance(jobs, int):
+        raise ValueError(f"hardshock: option --jobs = {jobs!r} is out of range: allowed an integer "
+                         "in [1, 1024]")
+    lines, outs = [], []
+    for q, spec in enumerate(runs):
+        spec = dict(spec)
+        if "out" not in spec:
+            raise ValueError(f"hardshock: run {q} of the batch has no 'out': allowed one output "
+                             "directory per run")
+        out_dir = Path(spec.pop("out"))
+        path, sets = assignments(spec.pop("config", None), spec)
+        words = ([path] if path else []) + [w for s in sets for w in ("--set", s)]
+        lines.append(shlex.join(words + ["--out", str(out_dir)]))
+        outs.append(out_dir)
+    if not lines:
+        raise ValueError("hardshock: the batch holds no runs: allowed one mapping per run")
+    with tempfile.TemporaryDirectory(prefix="hardshock_batch_") as tmp:
+        plan = Path(tmp) / "plan"
+        plan.write_text("\n".join(lines) + "\n")
+        args = ["--batch", str(plan), "--jobs", str(jobs)]
+        if thermal_cache is not None:
+            args += ["--thermal-cache", str(thermal_cache)]
+        rc, err = _child(args, None, None)
+    if rc == 0:
+        return [Run(o) for o in outs]
+    line = err.strip().splitlines()[-1] if err.strip() else f"hardshock batch exited with {rc}"
+    if rc == 2:
+        raise ValueError(line)
+    raise RuntimeError(err.strip() or line)
+
+
+def _child(args: list[str], out_dir: Optional[Path], before: Optional[set]) -> tuple[int, str]:
     env = dict(os.environ)
     pkg_parent = str(Path(__file__).resolve().parents[1])
     env["PYTHONPATH"] = pkg_parent + (os.pathsep + env["PYTHONPATH"] if env.get("PYTHONPATH") else "")
@@ -275,6 +328,9 @@ def _child(args: list[str], out_dir: Path, before: Optional[set]) -> tuple[int, 
             rc = _stop(proc)
             err.seek(0)
             text = err.read().strip()
+            if out_dir is None:  # a batch: what it finished is kept
+                raise KeyboardInterrupt("hardshock batch stopped; the runs it finished are kept "
+                                        "(run the batch again to make the others)") from None
             if rc in (128 + signal.SIGINT, 128 + signal.SIGTERM):
                 raise KeyboardInterrupt(
                     f"hardshock run stopped; the checkpoint is kept in {out_dir / 'checkpoint'}: "

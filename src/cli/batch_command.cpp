@@ -26,7 +26,8 @@ const char* const kBatchHelp =
 
 Makes every run of the plan file PLAN, one run per line:
   CONFIG.toml [--set KEY=VALUE]... --out DIR
-(arguments as `hardshock run` takes them, separated by white space; '#' starts a comment).
+(arguments as `hardshock run` takes them, split as a shell splits words: white space between
+them, '...' or "..." around one with spaces; '#' starts a comment).
 Each run writes DIR as `hardshock run CONFIG --set ... --out DIR` would, byte for byte but for
 the wall-clock keys of summary.json, and a finished run of the same resolved config is kept
 (as --skip-if-done).
@@ -60,6 +61,38 @@ struct PlanEntry {
   fs::path out;
 };
 
+/// A plan line's words, as a POSIX shell splits them without expansions: white space separates
+/// words, '...' and "..." quote (no escapes inside; quoted parts join the word around them),
+/// '#' at the start of a word starts a comment.
+std::vector<std::string> split_words(const std::string& line, const std::string& where) {
+  std::vector<std::string> words;
+  std::string word;
+  bool in_word = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (c == ' ' || c == '\t' || c == '\r') {
+      if (in_word) words.push_back(std::move(word));
+      word.clear();
+      in_word = false;
+    } else if (c == '#' && !in_word) {
+      break;
+    } else if (c == '\'' || c == '"') {
+      const std::size_t close = line.find(c, i + 1);
+      if (close == std::string::npos)
+        throw UsageError(where + "a quote " + std::string(1, c) +
+                         " is not closed: allowed quoted words '...' or \"...\"");
+      word += line.substr(i + 1, close - i - 1);
+      in_word = true;
+      i = close;
+    } else {
+      word += c;
+      in_word = true;
+    }
+  }
+  if (in_word) words.push_back(std::move(word));
+  return words;
+}
+
 std::vector<PlanEntry> read_plan(const std::string& path) {
   const std::optional<std::string> text = io::try_read_text(path);
   if (!text) throw UsageError("plan " + path + " cannot be read: allowed a readable plan file");
@@ -68,9 +101,7 @@ std::vector<PlanEntry> read_plan(const std::string& path) {
   std::string raw;
   for (std::size_t line = 1; std::getline(in, raw); ++line) {
     const std::string where = "plan " + path + " line " + std::to_string(line) + ": ";
-    std::vector<std::string> args;
-    std::istringstream words(raw.substr(0, raw.find('#')));
-    for (std::string w; words >> w;) args.push_back(w);
+    const std::vector<std::string> args = split_words(raw, where);
     if (args.empty()) continue;
     ConfigArgs config;
     std::string out;

@@ -511,12 +511,8 @@ nlohmann::json merge_shock(const Config& cfg, const std::vector<std::filesystem:
 
 std::string shock_trajectory_class(const Config& cfg) {
   std::string material;
-  for (const auto& [key, value] : cfg.flat()) {
-    bool neutral = false;
-    for (const std::string_view k : kTrajectoryNeutralKeys)
-      neutral = neutral || (k.back() == '.' ? key.rfind(k, 0) == 0 : key == k);
-    if (!neutral) material += key + " = " + value + "\n";
-  }
+  for (const auto& [key, value] : cfg.flat())
+    if (!key_in(kTrajectoryNeutralKeys, key)) material += key + " = " + value + "\n";
   return material;
 }
 

@@ -3,18 +3,17 @@
 // drive it at constant piston.speed along +x; sample strips (piston and lab frames), track the
 // shock, take 2D coarse-grained grids and particle snapshots; ensemble over realizations.
 // Writes DIR/fields.h5 and DIR/snapshots.h5 and returns the summary.
-#include <array>
 #include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "io/atomic_file.hpp"
 #include "io/config.hpp"
 #include "observe/shock_front.hpp"  // shock_front(), used with the shock scenario
+#include "scenario/config_keys.hpp"
 #include "scenario/setup.hpp"
 
 namespace hardshock {
@@ -26,22 +25,10 @@ nlohmann::json merge_shock(const Config& cfg, const std::vector<std::filesystem:
 
 // Shared trajectories. Observing never changes a run (Simulation::disks()), regrids come at
 // fixed times from the piston start and rebases at fixed marks, so a shock realization's
-// trajectory depends only on the keys below: runs that differ only in where they end and in what
-// they observe make the same trajectory in realization k, each a prefix of the longest one's.
+// trajectory does not depend on kTrajectoryNeutralKeys (scenario/config_keys.hpp): runs that
+// differ only in where they end and in what they observe make the same trajectory in realization
+// k, each a prefix of the longest one's.
 // The paper's grid runs and its sweeps' points at the same (u_p, u*, eps) are such runs.
-
-/// Config keys (a whole table when ending in '.') a shock realization's trajectory does not
-/// depend on: where the run ends, how many realizations it has, what it samples and observes.
-inline constexpr std::array<std::string_view, 9> kTrajectoryNeutralKeys = {
-    "run.duration",
-    "run.piston_displacement",
-    "run.stop_front_fraction",
-    "run.realizations",
-    "run.checkpoint_interval",
-    "sampling.",
-    "observe.",
-    "hydro.",
-    "cooling."};
 
 /// The trajectory class of a resolved shock config: every key but kTrajectoryNeutralKeys, one
 /// "key = value" line each. Runs of one class may share their trajectories.

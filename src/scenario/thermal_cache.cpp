@@ -48,13 +48,6 @@ std::uint64_t binary_hash() {
   return h;
 }
 
-bool post_thermal(const std::string& key) {
-  for (const std::string_view k : kPostThermalKeys) {
-    if (k.back() == '.' ? key.rfind(k, 0) == 0 : key == k) return true;
-  }
-  return false;
-}
-
 // Both ways: Ar an InArchive with U, E non-const, or an OutArchive with them const.
 template <class Ar, class U, class E>
 void serialize_entry(Ar& ar, U& cls, U& seed, E& e) {
@@ -70,7 +63,7 @@ ThermalCache::ThermalCache(std::filesystem::path dir) : dir_(std::move(dir)) {}
 std::uint64_t ThermalCache::thermal_class(const Config& cfg) {
   std::string material = "hardshock thermal class 1\nbinary " + hex16(binary_hash()) + "\n";
   for (const auto& [key, value] : cfg.flat())
-    if (!post_thermal(key)) material += key + " = " + value + "\n";
+    if (!post_thermal_key(key)) material += key + " = " + value + "\n";
   return io::fnv1a64(material);
 }
 

@@ -7,7 +7,7 @@
 // Rules:
 // - An entry is found by the thermal class of the config and the realization's seed. The class
 //   is a hash of this binary and of every resolved config key except those read only after the
-//   thermalization (kPostThermalKeys). Another binary, or any other key changed, is a miss,
+//   thermalization (post_thermal_key). Another binary, or any other key changed, is a miss,
 //   never a stale hit.
 // - Exact: a realization restored from the cache writes byte for byte what it writes without
 //   it (tested). That holds because the scenario rebuilds its grid right after the restore
@@ -25,26 +25,20 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
-#include <string_view>
+#include <string>
 
 #include "engine/engine_state.hpp"
 #include "io/config.hpp"
+#include "scenario/config_keys.hpp"
 #include "scenario/phases.hpp"
 
 namespace hardshock {
 
-/// Config keys (a whole table when ending in '.') read only after the thermalization.
-inline constexpr std::array<std::string_view, 11> kPostThermalKeys = {"piston.",
-                                                                      "run.duration",
-                                                                      "run.piston_displacement",
-                                                                      "run.stop_front_fraction",
-                                                                      "run.realizations",
-                                                                      "run.checkpoint_interval",
-                                                                      "sampling.",
-                                                                      "observe.",
-                                                                      "hydro.",
-                                                                      "cooling.",
-                                                                      "neighbour.regrid_interval"};
+/// Whether a config key is read only after the thermalization (scenario/config_keys.hpp: the
+/// keys a trajectory does not depend on, and those the drive reads).
+inline bool post_thermal_key(const std::string& key) {
+  return key_in(kTrajectoryNeutralKeys, key) || key_in(kDriveKeys, key);
+}
 
 /// One entry: the engine state right after thermalize() and what thermalize() returned.
 struct ThermalEntry {

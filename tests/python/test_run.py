@@ -205,3 +205,29 @@ def test_other_scenarios_load_without_fields(tmp_path):
                         run_duration=2.0)
     assert run.fields is None and run.snapshots == {}
     assert run.summary["collisions"] > 0 and "compressibility" in run.summary
+
+
+def test_batch_from_python_shares_trajectories_and_writes_what_run_writes(pair, tmp_path):
+    # Three runs: two of one trajectory class (another piston path, another sampling) and the
+    # pair's own run again (its directory as hardshock.run wrote it is kept); each as run() makes
+    # it, byte for byte.
+    cli_dir, _ = pair
+    runs = hardshock.batch([
+        {"config": SMALL, "out": tmp_path / "long", "piston_speed": 10,
+         "run.piston_displacement": 16, "sampling.snapshot_times": [0.2, 0.9]},
+        {"config": SMALL, "out": tmp_path / "other", "piston_speed": 10, "sampling_interval": 0.04},
+        {"config": SMALL, "out": tmp_path / "same", "piston_speed": 10},
+    ], jobs=2)
+    assert [r.path for r in runs] == [tmp_path / "long", tmp_path / "other", tmp_path / "same"]
+    for name in ("config.toml", "fields.h5", "snapshots.h5"):
+        assert (cli_dir / name).read_bytes() == (tmp_path / "same" / name).read_bytes(), name
+    alone = hardshock.run(SMALL, jobs=1, out=tmp_path / "alone", piston_speed=10,
+                          **{"run.piston_displacement": 16, "sampling.snapshot_times": [0.2, 0.9]})
+    for name in ("config.toml", "fields.h5", "snapshots.h5"):
+        assert (alone.path / name).read_bytes() == (tmp_path / "long" / name).read_bytes(), name
+    assert without_wall_clock(alone.summary) == without_wall_clock(runs[0].summary)
+    with pytest.raises(ValueError, match="piston.speed"):
+        hardshock.batch([{"config": SMALL, "out": tmp_path / "bad", "piston_speed": -1}])
+    assert not (tmp_path / "bad").exists()
+    with pytest.raises(ValueError, match="has no 'out'"):
+        hardshock.batch([{"config": SMALL}])

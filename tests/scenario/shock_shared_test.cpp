@@ -79,7 +79,7 @@ TEST_F(SharedShockTest, EveryRunOfAGroupWritesWhatItWritesAlone) {
   for (std::size_t m = 0; m < cfgs.size(); ++m) {
     const fs::path a = root_ / ("alone" + std::to_string(m)), b = group[m].out;
     for (const char* f : {"fields.h5", "snapshots.h5"})
-      EXPECT_EQ(slurp(a / f), slurp(b / f)) << f << " of shared run " << m << " differs";
+      EXPECT_TRUE(slurp(a / f) == slurp(b / f)) << f << " of shared run " << m << " differs";
     EXPECT_EQ(physics_of(alone[m]), physics_of(shared.at(b))) << "summary of run " << m;
   }
 }
@@ -104,9 +104,9 @@ TEST_F(SharedShockTest, GroupsShareOnePoolAndTheThermalCache) {
   for (const auto& [cfg, name] :
        {std::pair{fast, "fast"}, {slow, "slow"}, {slow_long, "slow_long"}}) {
     const auto s = shock_run(cfg, root_ / (std::string("alone_") + name));
-    EXPECT_EQ(slurp(root_ / name / "fields.h5"),
-              slurp(root_ / (std::string("alone_") + name) / "fields.h5"))
-        << name;
+    EXPECT_TRUE(slurp(root_ / name / "fields.h5") ==
+                slurp(root_ / (std::string("alone_") + name) / "fields.h5"))
+        << "fields.h5 of " << name << " differs";
     EXPECT_EQ(physics_of(s), physics_of(shared.at(root_ / name))) << name;
   }
 }

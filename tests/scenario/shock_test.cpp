@@ -12,6 +12,7 @@
 #include "io/atomic_file.hpp"
 #include "io/config.hpp"
 #include "io/hdf5.hpp"
+#include "scenario/setup.hpp"
 #include "scenario/shock_ensemble.hpp"
 #include "stats/line_fit.hpp"
 #include "theory/shock.hpp"
@@ -169,3 +170,54 @@ TEST(ShockSpeedFit, WindowIsTheLastThirdOfTheSamplesTakenBeforeTheFarWall) {
   EXPECT_NEAR(hardshock::stats::fit_line(t, halted, 8, t.size()).slope, 10.0,
               1e-12);  // exact on a straight line
 }
+
+namespace hardshock {
+namespace {
+
+// run.stop_front_fraction: each realization halts at the first sample at which its front (lab
+// frame: the distance from the piston plus the piston's path) has passed that fraction of Lx,
+// and takes no sample after it.
+TEST(ShockScenario, AHaltedRealizationStopsAtTheFirstSampleBeyondTheLine) {
+  Config c;
+  c.set("system.n=2000");
+  c.set("run.thermalize=1");
+  c.set("piston.speed=20");
+  c.set("run.piston_displacement=30");
+  c.set("run.stop_front_fraction=0.5");
+  c.set("run.realizations=3");
+  c.validate();
+  const double lx = geometry_from(c).lx, line = 0.5 * lx;
+  const fs::path dir = fs::temp_directory_path() / "hardshock_shock_halt";
+  fs::remove_all(dir);
+  {
+    io::OutputDir out(dir);
+    run_shock(c, RunOptions{}, out);
+    out.keep();
+  }
+  auto f = io::h5::File::open_read(dir / "fields.h5");
+  const auto front = f.open_dataset("shock/front_position_per_realization").read<double>().data;
+  const auto piston = f.open_dataset("shock/piston_position").read<double>().data;
+  const std::size_t samples = piston.size();
+  ASSERT_EQ(front.size(), 3 * samples);
+  for (std::size_t r = 0; r < 3; ++r) {
+    std::size_t taken = 0;  // one past the last sample with a front
+    for (std::size_t s = 0; s < samples; ++s)
+      if (std::isfinite(front[r * samples + s])) taken = s + 1;
+    ASSERT_GT(taken, 1u) << "realization " << r;
+    ASSERT_LT(taken, samples) << "realization " << r << " did not halt";
+    const double last = front[r * samples + taken - 1] + piston[taken - 1];
+    EXPECT_GT(last, line) << "realization " << r << " halted at sample " << taken - 1
+                          << " with its front at " << last << " lambda1, before the line at "
+                          << line;
+    for (std::size_t s = 0; s + 1 < taken; ++s) {
+      const double x = front[r * samples + s] + piston[s];
+      EXPECT_FALSE(x > line) << "realization " << r << " went on past sample " << s
+                             << " with its front at " << x << " lambda1, beyond the line at "
+                             << line;
+    }
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace hardshock
