@@ -58,6 +58,12 @@ PLAN=$ROOT/.plan
     done
   done
 } >"$PLAN"
+for name in "${SHOCKS[@]}"; do  # an older script checkpointed shock runs; a batch keeps none
+  if [ -d "$ROOT/$name/checkpoint" ]; then
+    log "$name: the checkpoint of an older unfinished run is dropped (the batch makes it anew)"
+    rm -rf "${ROOT:?}/$name/checkpoint"
+  fi
+done
 log "batch: ${#SHOCKS[@]} shock runs and the sweep points"
 "$HS" batch "$PLAN" --overwrite --jobs "$JOBS" --progress=lines --thermal-cache "$THERMAL" >/dev/null
 rm -f "$PLAN"

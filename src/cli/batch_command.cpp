@@ -120,6 +120,7 @@ std::vector<PlanEntry> read_plan(const std::string& path) {
         throw ConfigError(
             "config key 'run.checkpoint_interval' = " + cfg.flat().at("run.checkpoint_interval") +
             " is not allowed in a batch: allowed 0 (a batch keeps no checkpoints)");
+      scenario_entry(cfg.string("scenario")).check(cfg);  // what the run would reject later
       plan.push_back(PlanEntry{.line = line, .cfg = std::move(cfg), .out = out});
     } catch (const UsageError& e) {
       throw UsageError(where + e.what());
@@ -130,6 +131,36 @@ std::vector<PlanEntry> read_plan(const std::string& path) {
   if (plan.empty()) throw UsageError("plan " + path + " holds no runs: allowed one run per line");
   return plan;
 }
+
+/// One key per directory however it is spelled (relative, "x/", "./x").
+fs::path dir_key(const fs::path& p) {
+  fs::path c = fs::weakly_canonical(fs::absolute(p)).lexically_normal();
+  if (!c.has_filename() && c.has_parent_path() && c != c.root_path()) c = c.parent_path();
+  return c;
+}
+
+/// The output directories a batch made: those still empty when it ends (runs it did not finish,
+/// on an error) are removed.
+class MadeDirs {
+ public:
+  void make(const fs::path& dir) {
+    fs::path missing = dir;
+    while (!missing.empty() && !fs::exists(missing)) {
+      made_.push_back(missing);
+      missing = missing.parent_path();
+    }
+    fs::create_directories(dir);
+  }
+  ~MadeDirs() {
+    for (const fs::path& d : made_) {  // deepest first
+      std::error_code ec;
+      if (fs::is_directory(d, ec) && fs::is_empty(d, ec)) fs::remove(d, ec);
+    }
+  }
+
+ private:
+  std::vector<fs::path> made_;
+};
 
 }  // namespace
 
@@ -170,7 +201,7 @@ int batch_command(const std::vector<std::string>& args, std::ostream& out, std::
     std::vector<const PlanEntry*> todo;
     for (const PlanEntry& e : plan) {
       const std::string where = "plan " + plan_path + " line " + std::to_string(e.line) + ": ";
-      const auto [it, fresh] = outs.emplace(fs::weakly_canonical(e.out), e.line);
+      const auto [it, fresh] = outs.emplace(dir_key(e.out), e.line);
       if (!fresh)
         throw UsageError(where + "option --out = " + e.out.string() + " is the --out of line " +
                          std::to_string(it->second) + ": allowed one run per directory");
@@ -225,8 +256,7 @@ int batch_command(const std::vector<std::string>& args, std::ostream& out, std::
     // A run alone (another scenario, or a run of a group that collapsed): as `hardshock run`.
     auto run_alone = [&](const Config& cfg, const fs::path& dir_path) {
       ProgressBoard::instance().start(cfg.integer("run.realizations"));
-      if (fs::exists(dir_path / "summary.json")) fs::remove_all(dir_path);  // (--overwrite)
-      io::OutputDir dir(dir_path);
+      io::OutputDir dir(dir_path);  // (--overwrite: its files are replaced, as by run)
       try {
         finish(cfg, dir, scenario_entry(cfg.string("scenario")).run(cfg, opt, dir));
       } catch (const Simulation::CollapseError& e) {
@@ -235,10 +265,11 @@ int batch_command(const std::vector<std::string>& args, std::ostream& out, std::
         rc = 3;
       }
     };
+    // Every output directory exists before the first run (one that cannot be made fails now,
+    // not after hours); those left empty by an error are removed.
+    MadeDirs made;
+    for (const PlanEntry* e : todo) made.make(e->out);
     if (!groups.empty()) {
-      for (const auto& g : groups)  // --overwrite: the finished runs of another config go
-        for (const SharedShockRun& r : g)
-          if (fs::exists(r.out / "summary.json")) fs::remove_all(r.out);
       ProgressBoard::instance().start(tasks);
       const std::vector<std::size_t> collapsed = run_shock_groups(
           groups, opt, [&](const SharedShockRun& r, io::OutputDir& dir, nlohmann::json s) {

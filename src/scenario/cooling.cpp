@@ -450,6 +450,10 @@ nlohmann::json Cooling::write(const Ensemble& e, io::OutputDir& dir) const {
 
 }  // namespace
 
+void check_cooling(const Config& cfg) {
+  check_config<Cooling>(cfg);
+}
+
 nlohmann::json run_cooling(const Config& cfg, const RunOptions& opt, io::OutputDir& dir) {
   if (cfg.string("boundary.x") != "periodic" || cfg.string("boundary.y") != "periodic")
     throw ConfigError(

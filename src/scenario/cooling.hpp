@@ -42,6 +42,8 @@
 namespace hardshock {
 
 nlohmann::json run_cooling(const Config& cfg, const RunOptions& opt, io::OutputDir& dir);
+/// A run's late bad-input checks, without running (driver.hpp check_config).
+void check_cooling(const Config& cfg);
 /// `hardshock merge` of cooling parts (run directories of disjoint realizations of `cfg`).
 nlohmann::json merge_cooling(const Config& cfg, const std::vector<std::filesystem::path>& parts,
                              io::OutputDir& dir);

@@ -132,6 +132,16 @@ nlohmann::json merge_parts(const S& s, const std::vector<std::filesystem::path>&
   return s.write(all, dir);
 }
 
+/// The checks scenario S makes only when it builds its parts (its observables' keys, say): what
+/// a run of `cfg` would reject as bad input (ConfigError), found without running or writing
+/// anything (`hardshock batch` checks a whole plan this way before its first run).
+template <class S>
+void check_config(const Config& cfg) {
+  const S s(cfg);
+  (void)s.ensemble();
+  (void)s.prepare(0);
+}
+
 /// Runs the scenario's ensemble (this process's share of it under MPI), writes its outputs to
 /// `dir` (rank 0) and returns the summary (empty on other ranks).
 template <class S>

@@ -162,6 +162,10 @@ nlohmann::json Equilibrium::write(const Ensemble& e, io::OutputDir& dir) const {
 
 }  // namespace
 
+void check_equilibrium(const Config& cfg) {
+  check_config<Equilibrium>(cfg);
+}
+
 nlohmann::json run_equilibrium(const Config& cfg, const RunOptions& opt, io::OutputDir& dir) {
   return drive(Equilibrium(cfg), opt, dir);
 }

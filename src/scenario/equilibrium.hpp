@@ -16,6 +16,8 @@ namespace hardshock {
 /// Runs the ensemble and returns the summary (ensemble means, `_stderr` when > 1 realization),
 /// the observables' keys included; writes DIR/observables.h5 (none when observe.list = "none").
 nlohmann::json run_equilibrium(const Config& cfg, const RunOptions& opt, io::OutputDir& dir);
+/// A run's late bad-input checks, without running (driver.hpp check_config).
+void check_equilibrium(const Config& cfg);
 /// The same summary without any output file.
 nlohmann::json run_equilibrium(const Config& cfg, const RunOptions& opt);
 /// `hardshock merge` of equilibrium parts (run directories of disjoint realizations of `cfg`).

@@ -18,6 +18,8 @@ struct ScenarioEntry {
   nlohmann::json (*run)(const Config&, const RunOptions&, io::OutputDir&);
   /// Merges parts (run directories of disjoint realizations of the config) into `dir`.
   nlohmann::json (*merge)(const Config&, const std::vector<std::filesystem::path>&, io::OutputDir&);
+  /// The checks a run makes only as it builds its parts (ConfigError), without running.
+  void (*check)(const Config&);
 };
 
 /// The entry of scenario `name`; std::logic_error for a name without one (never another

@@ -122,6 +122,15 @@ class Shock {
   /// is measured there. Checkpoints and --check: one member only.
   static void run_shared(std::span<const Shock* const> members, std::span<Realization* const> rs,
                          const RealizationContext& ctx);
+  /// Whether the regrid after this run's last one would fall before its end (its run_until
+  /// stops at t_th + duration + 1e-12; with duration / interval a hair below a whole number the
+  /// rounding puts the next regrid there). A longer run's trajectory regrids there and this one's
+  /// does not, so it cannot share (shock_trajectory_class).
+  bool regrid_at_its_end() const {
+    if (!(regrid_ > 0)) return false;
+    const auto n = static_cast<std::size_t>(duration_ / regrid_);  // its regrids (see run_shared)
+    return evenly(t_th_ + regrid_, regrid_, n + 1).back() <= t_th_ + duration_ + 1e-12;
+  }
   void absorb(Ensemble& e, const std::filesystem::path& part) const {
     e.merge(load_shock_ensemble(part.string(), cfg_));
   }
@@ -500,6 +509,10 @@ void Shock::add_end_state(Realization& r, std::size_t taken) const {
 
 }  // namespace
 
+void check_shock(const Config& cfg) {
+  check_config<Shock>(cfg);
+}
+
 nlohmann::json run_shock(const Config& cfg, const RunOptions& opt, io::OutputDir& dir) {
   return drive(Shock(cfg), opt, dir);
 }
@@ -511,6 +524,9 @@ nlohmann::json merge_shock(const Config& cfg, const std::vector<std::filesystem:
 
 std::string shock_trajectory_class(const Config& cfg) {
   std::string material;
+  if (Shock(cfg).regrid_at_its_end())  // a class of its own: where it ends is not neutral here
+    material += "ends at a regrid: run.duration = " + cfg.flat().at("run.duration") +
+                ", run.piston_displacement = " + cfg.flat().at("run.piston_displacement") + "\n";
   for (const auto& [key, value] : cfg.flat())
     if (!key_in(kTrajectoryNeutralKeys, key)) material += key + " = " + value + "\n";
   return material;

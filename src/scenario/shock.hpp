@@ -19,6 +19,9 @@
 namespace hardshock {
 
 nlohmann::json run_shock(const Config& cfg, const RunOptions& opt, io::OutputDir& dir);
+/// A run's late bad-input checks (its observables' keys), without running (driver.hpp
+/// check_config).
+void check_shock(const Config& cfg);
 /// `hardshock merge` of shock parts (run directories of disjoint realizations of `cfg`).
 nlohmann::json merge_shock(const Config& cfg, const std::vector<std::filesystem::path>& parts,
                            io::OutputDir& dir);

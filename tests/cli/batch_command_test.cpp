@@ -184,6 +184,13 @@ TEST_F(BatchTest, BadPlansExitTwoWithOneLineAndWriteNothing) {
        "line 2: config key 'run.checkpoint_interval' = 60"},
       {good + good, "line 2: option --out = " + (root_ / "out" / "good").string() +
                         " is the --out of line 1: allowed one run per directory"},
+      {good + base + " --set run.piston_displacement=12 --out " +
+           (root_ / "out" / "good").string() + "/\n",
+       "is the --out of line 1"},
+      // Found only as a run builds its observables: checked before the first run all the same.
+      {good + base + " --set run.piston_displacement=10 --set observe.list=vortcity --out " +
+           (root_ / "out" / "x").string() + "\n",
+       "line 2: config key 'observe.list' = \"vortcity\""},
       {good + base + " --set 'piston.speed=3 --out x\n", "line 2: a quote ' is not closed"},
       {"# nothing\n", "holds no runs"},
   };

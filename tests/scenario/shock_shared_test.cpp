@@ -134,6 +134,20 @@ TEST_F(SharedShockTest, TrajectoryClassIgnoresExactlyWhereARunEndsAndWhatItObser
   }
 }
 
+// A run whose end meets the regrid after its last one (duration / interval a hair below a whole
+// number: 0.3 / 0.1 rounds to 2.9999999999999996, and the third regrid comes at t_th +
+// 0.30000000000000004, before its stop at t_th + 0.3 + 1e-12) does not share: a longer run
+// regrids there, this one alone does not.
+TEST_F(SharedShockTest, ARunEndingAtARegridHasAClassOfItsOwn) {
+  auto with = [](const char* duration) {
+    return small_shock({"run.piston_displacement=0", std::string("run.duration=") + duration,
+                        "neighbour.regrid_interval=0.1"});
+  };
+  EXPECT_NE(shock_trajectory_class(with("0.3")), shock_trajectory_class(with("0.5")));
+  EXPECT_EQ(shock_trajectory_class(with("0.45")), shock_trajectory_class(with("0.5")));
+  EXPECT_EQ(shock_trajectory_class(with("0.45")), shock_trajectory_class(with("0.25")));
+}
+
 TEST_F(SharedShockTest, AGroupOfTwoClassesIsRefused) {
   const std::vector<std::vector<SharedShockRun>> groups = {
       {{.cfg = small_shock({"run.piston_displacement=12"}), .out = root_ / "a"},
