@@ -4,7 +4,7 @@
 # paper/results/ (`hardshock reduce`) and from them paper/REPORT.md.
 #   paper/run_paper.sh          quick mode: the paper's physics (N = 30,000, same parameters),
 #                               2 realizations for the headline, 4 per cooling run, 1 for every
-#                               other run (under 15 minutes on 2 cores)
+#                               other run (137 s on 2 cores, fffe626)
 #   FULL=1 paper/run_paper.sh   the paper's 50-realization ensembles
 # The shock runs' realizations share one pool of JOBS threads (`hardshock batch`); the outputs
 # do not depend on JOBS, so it only changes the wall time.
