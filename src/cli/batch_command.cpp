@@ -61,6 +61,11 @@ struct PlanEntry {
   fs::path out;
 };
 
+/// The prefix of a message about line `line` of plan `path`.
+std::string plan_line(const std::string& path, std::size_t line) {
+  return "plan " + path + " line " + std::to_string(line) + ": ";
+}
+
 /// A plan line's words, as a POSIX shell splits them without expansions: white space separates
 /// words, '...' and "..." quote (no escapes inside; quoted parts join the word around them),
 /// '#' at the start of a word starts a comment.
@@ -100,7 +105,7 @@ std::vector<PlanEntry> read_plan(const std::string& path) {
   std::istringstream in(*text);
   std::string raw;
   for (std::size_t line = 1; std::getline(in, raw); ++line) {
-    const std::string where = "plan " + path + " line " + std::to_string(line) + ": ";
+    const std::string where = plan_line(path, line);
     const std::vector<std::string> args = split_words(raw, where);
     if (args.empty()) continue;
     ConfigArgs config;
@@ -200,19 +205,16 @@ int batch_command(const std::vector<std::string>& args, std::ostream& out, std::
     std::map<fs::path, std::size_t> outs;
     std::vector<const PlanEntry*> todo;
     for (const PlanEntry& e : plan) {
-      const std::string where = "plan " + plan_path + " line " + std::to_string(e.line) + ": ";
+      const std::string where = plan_line(plan_path, e.line);
       const auto [it, fresh] = outs.emplace(dir_key(e.out), e.line);
       if (!fresh)
         throw UsageError(where + "option --out = " + e.out.string() + " is the --out of line " +
                          std::to_string(it->second) + ": allowed one run per directory");
-      if (fs::exists(e.out / "summary.json")) {
-        if (fs::exists(e.out / "config.toml") && same_resolved_config(e.out / "config.toml", e.cfg))
-          continue;  // done
-        if (!overwrite)
-          throw UsageError(where + "option --out = " + e.out.string() +
-                           " holds a finished run of another config: allowed --overwrite to "
-                           "replace it, or another --out");
-      }
+      if (holds_finished_run(e.out.string(), e.cfg)) continue;  // done
+      if (fs::exists(e.out / "summary.json") && !overwrite)
+        throw UsageError(where + "option --out = " + e.out.string() +
+                         " holds a finished run of another config: allowed --overwrite to "
+                         "replace it, or another --out");
       if (fs::exists(Checkpoint::dir_of(e.out.string())))
         throw UsageError(where + "option --out = " + e.out.string() +
                          " holds the checkpoint of an unfinished run: allowed hardshock run "

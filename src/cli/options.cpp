@@ -52,6 +52,13 @@ unsigned parse_jobs(const std::string& v) {
   }
 }
 
+bool holds_finished_run(const std::string& dir, const Config& cfg) {
+  namespace fs = std::filesystem;
+  const fs::path d(dir);
+  return fs::exists(d / "summary.json") && fs::exists(d / "config.toml") &&
+         same_resolved_config(d / "config.toml", cfg);
+}
+
 const std::string& check_thermal_cache_dir(const std::string& v) {
   namespace fs = std::filesystem;
   if (fs::exists(v) && !fs::is_directory(v))

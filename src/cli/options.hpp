@@ -58,6 +58,10 @@ unsigned parse_jobs(const std::string& v);
 /// first save); an existing file is a UsageError.
 const std::string& check_thermal_cache_dir(const std::string& v);
 
+/// Whether `dir` holds a finished run (summary.json, config.toml) of the resolved config `cfg`
+/// (same_resolved_config): what run --skip-if-done, a sweep's points and a batch keep.
+bool holds_finished_run(const std::string& dir, const Config& cfg);
+
 /// Runs a command's `body` (returning its exit code); a ConfigError or UsageError it throws is
 /// the one-line message "hardshock: <what>" on `err` and exit code 2.
 template <class Body>

@@ -189,14 +189,9 @@ int run_command(const std::vector<std::string>& args, std::ostream& out, std::os
     const std::string& scenario = cfg.string("scenario");
     if (out_dir.empty()) out_dir = "runs/" + scenario;
 
-    if (skip_if_done) {
-      const fs::path cfg_path = fs::path(out_dir) / "config.toml";
-      if (fs::exists(fs::path(out_dir) / "summary.json") && fs::exists(cfg_path)) {
-        if (same_resolved_config(cfg_path, cfg)) {
-          err << "hardshock: " << out_dir << " already holds this run; skipped\n";
-          return 0;
-        }
-      }
+    if (skip_if_done && holds_finished_run(out_dir, cfg)) {
+      err << "hardshock: " << out_dir << " already holds this run; skipped\n";
+      return 0;
     }
     refuse_finished(out_dir, overwrite, "run");
     // A fresh run never mixes with the checkpoint of another one.

@@ -133,9 +133,7 @@ int sweep_command(const std::vector<std::string>& args, std::ostream& out, std::
       const Config& c = points[q];
       const fs::path dir = fs::path(out_dir) / (key + "=" + values[q]);
       // Rank 0 decides (all MPI ranks must agree whether to run the point).
-      const bool done =
-          parallel::broadcast(fs::exists(dir / "summary.json") && fs::exists(dir / "config.toml") &&
-                              same_resolved_config(dir / "config.toml", c)) != 0;
+      const bool done = parallel::broadcast(holds_finished_run(dir.string(), c)) != 0;
       if (!done) {
         if (parallel::rank() == 0) {
           err << "hardshock sweep: running " << key << " = " << values[q] << "\n";

@@ -126,11 +126,7 @@ class Shock {
   /// stops at t_th + duration + 1e-12; with duration / interval a hair below a whole number the
   /// rounding puts the next regrid there). A longer run's trajectory regrids there and this one's
   /// does not, so it cannot share (shock_trajectory_class).
-  bool regrid_at_its_end() const {
-    if (!(regrid_ > 0)) return false;
-    const auto n = static_cast<std::size_t>(duration_ / regrid_);  // its regrids (see run_shared)
-    return evenly(t_th_ + regrid_, regrid_, n + 1).back() <= t_th_ + duration_ + 1e-12;
-  }
+  bool regrid_at_its_end() const { return regrid_ > 0 && regrid_times(1).back() <= end_stop(); }
   void absorb(Ensemble& e, const std::filesystem::path& part) const {
     e.merge(load_shock_ensemble(part.string(), cfg_));
   }
@@ -150,6 +146,14 @@ class Shock {
   AtTimes snapshot_taker(Realization& r) const;
   AtTimes grid_taker(Realization& r) const;
   TransverseSampler transverse_sampler() const;
+  /// Its regrids (engine times): every regrid_ from the piston start while within its duration,
+  /// and `beyond` more after them; none without regrids.
+  std::vector<double> regrid_times(std::size_t beyond = 0) const {
+    if (!(regrid_ > 0)) return {};
+    return evenly(t_th_ + regrid_, regrid_, static_cast<std::size_t>(duration_ / regrid_) + beyond);
+  }
+  /// The engine time its run_until ends at when it runs its whole duration.
+  double end_stop() const { return t_th_ + duration_ + 1e-12; }
 
   const Config& cfg_;
   SystemGeometry g_;
@@ -272,7 +276,7 @@ struct Shock::Leg {
   bool checking_front() const { return s.stop_fraction_ > 0 && chunk < s.samples_; }
   double next_stop() const {
     return checking_front() ? s.t_th_ + static_cast<double>(chunk) * s.dt_ + 1e-9 * s.dt_
-                            : s.t_th_ + s.duration_ + 1e-12;
+                            : s.end_stop();
   }
   /// Whether the front (lab frame) has passed stop_front_fraction of the box at sample chunk.
   bool front_passed(const Simulation& sim) const {
@@ -311,13 +315,10 @@ void Shock::run_shared(std::span<const Shock* const> members, std::span<Realizat
   // Checkpoints are taken at canonical points (scenario/checkpoint.hpp): the regrids.
   const double t_th = lead.t_th_, regrid = lead.regrid_, bin = lead.bin_;
   std::function<void(Simulation&)> at_canonical = [](Simulation&) {};
-  AtTimes regridder(
-      regrid > 0 ? evenly(t_th + regrid, regrid, static_cast<std::size_t>(lead.duration_ / regrid))
-                 : std::vector<double>{},
-      [&](Simulation& s, std::size_t) {
-        s.regrid_profile(bin);
-        at_canonical(s);
-      });
+  AtTimes regridder(lead.regrid_times(), [&](Simulation& s, std::size_t) {
+    s.regrid_profile(bin);
+    at_canonical(s);
+  });
   double e0 = 0.0;
   VelocityMoments thermalized;  // at the end of the thermalization
   // The realization's state beyond the engine, in one visitor for saving and loading (one
