@@ -195,6 +195,14 @@ void CellGrid::finish_build() {
   // Per cell: images, per-face fresh images, steps; identical patterns share one class.
   classes_.clear();
   images_.clear();
+  offsets_.assign(1, Offset{0.0, 0.0});
+  auto shift_of = [&](const Img& m) {
+    const Offset o{m.sx * geom_.lx, m.sy * geom_.ly};
+    for (std::size_t q = 0; q < offsets_.size(); ++q)
+      if (offsets_[q].sx == o.sx && offsets_[q].sy == o.sy) return static_cast<std::uint32_t>(q);
+    offsets_.push_back(o);
+    return static_cast<std::uint32_t>(offsets_.size() - 1);
+  };
   max_images_ = 0;
   std::unordered_map<std::vector<std::int64_t>, std::int32_t, KeyHash> known;
   std::vector<std::int64_t> key;
@@ -265,9 +273,7 @@ void CellGrid::finish_build() {
     key.push_back(k.general | (k.blocked << 4));
     auto [it, added] = known.try_emplace(key, static_cast<std::int32_t>(classes_.size()));
     if (added) {
-      auto push = [&](const Img& m) {
-        images_.push_back({m.sx * geom_.lx, m.sy * geom_.ly, m.cell - cell});
-      };
+      auto push = [&](const Img& m) { images_.push_back({m.cell - cell, shift_of(m)}); };
       k.img_begin = static_cast<std::uint32_t>(images_.size());
       for (std::int32_t m = img_off[cell]; m < img_off[cell + 1]; ++m) push(imgs[m]);
       k.img_end = static_cast<std::uint32_t>(images_.size());
@@ -641,7 +647,8 @@ void CellGrid::choose_layout(const GridGeometry& g, std::span<const std::int64_t
 std::size_t CellGrid::bytes() const {
   return sizeof(Slab) * slabs_.size() + sizeof(Column) * columns_.size() +
          sizeof(CellInfo) * cell_.size() + sizeof(CellClass) * classes_.size() +
-         sizeof(Image) * images_.size() + sizeof(std::int32_t) * (slots_.size() + slot_of_.size()) +
+         sizeof(Image) * images_.size() + sizeof(Offset) * offsets_.size() +
+         sizeof(std::int32_t) * (slots_.size() + slot_of_.size()) +
          sizeof(std::uint16_t) * count_.size() + sizeof(Spilled) * spill_.capacity() +
          sizeof(std::int32_t) *
              (nbr_offset_.size() + nbr_.size() + fresh_offset_.size() + fresh_.size());

@@ -76,12 +76,21 @@ class CellGrid {
   std::int32_t locate(double x, double y) const;
 
   // ---- the engine's view ----------------------------------------------------------------
-  /// One neighbour of a cell: the cell at id c + delta, seen through the periodic image that
-  /// puts it next to c; a disk b there is at (b.x + sx, b.y + sy) relative to c's frame.
-  struct Image {
+  /// A periodic image's shift: a disk b seen through it is at (b.x + sx, b.y + sy) in the
+  /// scanning cell's frame (lambda1; each a whole number of box lengths, mostly 0).
+  struct Offset {
     double sx, sy;
-    std::int32_t delta;
   };
+  /// One neighbour of a cell: the cell at id c + delta, seen through the periodic image that
+  /// puts it next to c, whose shift is offset(image). Eight bytes, not the 24 the two shifts
+  /// would take inline: a grid of slabs holds a class (and its ~20 images) for every cell on
+  /// a slab interface, whose rows do not line up (16,000 classes in a 120,000-disk shock), and
+  /// those images are what a scan there reads.
+  struct Image {
+    std::int32_t delta;
+    std::uint32_t shift;  ///< index into the grid's offsets (0: no shift)
+  };
+  const Offset& offset(const Image& im) const { return offsets_[im.shift]; }
   struct CellClass {
     std::uint32_t img_begin, img_end;  ///< images_: every neighbour image (c itself included)
     std::uint32_t fresh_begin[4], fresh_end[4];  ///< images_ new after leaving through a face
@@ -237,6 +246,7 @@ class CellGrid {
   HugeVector<CellInfo> cell_;
   std::vector<CellClass> classes_;
   std::vector<Image> images_;
+  std::vector<Offset> offsets_;  // the distinct shifts of images_, offsets_[0] = {0, 0}
   void build_id_views() const;
   mutable std::vector<std::int32_t> nbr_offset_, nbr_, fresh_offset_, fresh_;  // lazy id views
   // Membership.

@@ -47,6 +47,7 @@ EngineState Simulation::save_state_for_rebuild() const {
 }
 
 void Simulation::restore_disks(const EngineState& s) {
+  ++view_version_;
   const std::size_t n = kin_.size();
   auto mismatch = [](const std::string& what) {
     return std::runtime_error("checkpoint: the saved engine state has another " + what +

@@ -349,10 +349,16 @@ void Simulation::scan(std::int32_t i, std::int32_t base_cell,
   // (Off x86 the kernel is always the baseline. Images without a periodic shift are the common
   // case: those kernels skip the shifts; the eight-lane one exists only for them, the few
   // shifted scans at periodic edges take four.)
+  // The tagged kernels read each candidate's shift through its image's tag: the images' shifts,
+  // laid out by tag.
+  if (tags) {
+    if (shifts_.size() < images.size()) shifts_.resize(images.size());
+    for (std::size_t m = 0; m < images.size(); ++m) shifts_[m] = grid_.offset(images[m]);
+  }
   const std::size_t found = kernel_ == PairKernel::kAvx512 && !shifted ? earliest_avx512(i, n, best)
                             : kernel_ != PairKernel::kBaseline
-                                ? earliest_avx2(i, n, images.data(), shifted, best)
-                                : earliest(i, n, images.data(), best);
+                                ? earliest_avx2(i, n, shifts_.data(), shifted, best)
+                                : earliest(i, n, shifts_.data(), best);
   if (found < n) {
     const std::int32_t partner = cand_[found];
     e.pair_time = best;
@@ -417,7 +423,7 @@ std::size_t Simulation::gather_any(std::int32_t base_cell,
 // approaching pair found (slightly) overlapped collides now, so round-off can never let disks
 // pass through each other; otherwise the stable root now + c / (sqrt(disc) - b). Receding pairs
 // (b >= 0) and misses (disc <= 0) never collide.
-std::size_t Simulation::earliest(std::int32_t i, std::size_t n, const CellGrid::Image* img,
+std::size_t Simulation::earliest(std::int32_t i, std::size_t n, const CellGrid::Offset* img,
                                  double& best) const {
   const Kin& a = kin_[i];
   const std::int32_t* const cand = cand_.data();
@@ -434,8 +440,8 @@ std::size_t Simulation::earliest(std::int32_t i, std::size_t n, const CellGrid::
     const std::int32_t j0 = cand[k], j1 = cand[k + 1];
     const Kin& b0 = kin[j0];
     const Kin& b1 = kin[j1];
-    const CellGrid::Image& m0 = img[cimg[k]];
-    const CellGrid::Image& m1 = img[cimg[k + 1]];
+    const CellGrid::Offset& m0 = img[cimg[k]];
+    const CellGrid::Offset& m1 = img[cimg[k + 1]];
     const __m128d p0 = _mm_load_pd(&b0.x0), p1 = _mm_load_pd(&b1.x0);    // x0, y0
     const __m128d v0 = _mm_load_pd(&b0.vx), v1 = _mm_load_pd(&b1.vx);    // vx, vy
     const __m128d s0 = _mm_loadu_pd(&m0.sx), s1 = _mm_loadu_pd(&m1.sx);  // sx, sy
@@ -478,7 +484,7 @@ std::size_t Simulation::earliest(std::int32_t i, std::size_t n, const CellGrid::
   std::size_t found = n;
   for (std::size_t k = 0; k < n; ++k) {
     const std::int32_t j = cand[k];
-    const CellGrid::Image& im = img[cimg[k]];
+    const CellGrid::Offset& im = img[cimg[k]];
     const Kin& b = kin[j];
     const double dvx = a.vx - b.vx, dvy = a.vy - b.vy;
     const double dx = ((a.x0 - im.sx) - b.x0) + dvx * now_;
@@ -513,10 +519,10 @@ std::size_t Simulation::earliest(std::int32_t i, std::size_t n, const CellGrid::
                   bvy = _mm256_permute2f128_pd(t1, t3, 0x31);                                   \
     __m256d ax = ax0, ay = ay0;                                                                 \
     if (SHIFT) {                                                                                \
-      const CellGrid::Image& m0 = img[cimg[k]];                                                 \
-      const CellGrid::Image& m1 = img[cimg[k + 1]];                                             \
-      const CellGrid::Image& m2 = img[cimg[k + 2]];                                             \
-      const CellGrid::Image& m3 = img[cimg[k + 3]];                                             \
+      const CellGrid::Offset& m0 = img[cimg[k]];                                                \
+      const CellGrid::Offset& m1 = img[cimg[k + 1]];                                            \
+      const CellGrid::Offset& m2 = img[cimg[k + 2]];                                            \
+      const CellGrid::Offset& m3 = img[cimg[k + 3]];                                            \
       const __m256d s01 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(&m0.sx)),    \
                                                _mm_loadu_pd(&m1.sx), 1);                        \
       const __m256d s23 = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(&m2.sx)),    \
@@ -552,7 +558,7 @@ std::size_t Simulation::earliest(std::int32_t i, std::size_t n, const CellGrid::
 // The same computation four lanes wide, for CPUs with AVX2 (chosen at run time). Without
 // periodic shifts (shifted false) ax0 - 0 is ax0 exactly, so both variants agree bit for bit.
 __attribute__((target("avx2"))) std::size_t Simulation::earliest_avx2(std::int32_t i, std::size_t n,
-                                                                      const CellGrid::Image* img,
+                                                                      const CellGrid::Offset* img,
                                                                       bool shifted,
                                                                       double& best) const {
   const Kin& a = kin_[i];
@@ -672,7 +678,7 @@ __attribute__((target("avx512f"))) std::size_t Simulation::earliest_avx512(std::
 }
 #pragma GCC diagnostic pop
 #else
-std::size_t Simulation::earliest_avx2(std::int32_t i, std::size_t n, const CellGrid::Image* img,
+std::size_t Simulation::earliest_avx2(std::int32_t i, std::size_t n, const CellGrid::Offset* img,
                                       bool, double& best) const {
   return earliest(i, n, img, best);
 }
@@ -1086,11 +1092,18 @@ void Simulation::run_until(double t_end, std::span<SystemEvent* const> sys) {
 }
 
 void Simulation::sync() {
+  // The view is current when nothing it shows can have changed since the last sync: no event,
+  // no rebuild or restore, the same clock (positions are extrapolated to now). Several system
+  // events at one time (samplers of one run, or of every run sharing a trajectory) then copy the
+  // disks once, not once each.
+  const SyncMark mark{events_total_, view_version_, now_, origin_};
+  if (mark == synced_) return;
   for (std::size_t k = 0; k < kin_.size(); ++k) {
     const Kin& a = kin_[k];
     const Ev& e = ev_[k];
     disks_[orig_[k]] = Disk{x_at(a), y_at(a), a.vx, a.vy, now_, e.changed, e.cell};
   }
+  synced_ = mark;
 }
 
 void Simulation::rebase() {
@@ -1116,6 +1129,7 @@ void Simulation::rebase() {
 // Every prediction afresh with the stamps restarted (a deterministic point: the stamp count
 // alone decides when), so stamp differences never wrap.
 void Simulation::refresh_stamps() {
+  ++view_version_;  // every disk's stamp (Disk::count) changes
   for (Ev& e : ev_) e.changed = 0;
   stamp_ = 0;
   predict_all();
@@ -1162,7 +1176,8 @@ std::size_t Simulation::audit(double tolerance) {
     for (const CellGrid::Image& im : grid_.images(grid_.cell_class(cell))) {
       for (const std::int32_t j : grid_.members(cell + im.delta)) {
         if (j <= i) continue;
-        const double dx = x - im.sx - x_at(kin_[j]), dy = y - im.sy - y_at(kin_[j]);
+        const CellGrid::Offset& o = grid_.offset(im);
+        const double dx = x - o.sx - x_at(kin_[j]), dy = y - o.sy - y_at(kin_[j]);
         if (dx * dx + dy * dy < limit2) ++problems;
       }
     }

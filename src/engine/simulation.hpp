@@ -303,10 +303,10 @@ class Simulation {
   template <std::size_t K, bool kTags>
   std::size_t gather(std::int32_t base_cell, std::span<const CellGrid::Image> images);
   std::size_t gather_any(std::int32_t base_cell, std::span<const CellGrid::Image> images);
-  std::size_t earliest(std::int32_t i, std::size_t n, const CellGrid::Image* img,
+  std::size_t earliest(std::int32_t i, std::size_t n, const CellGrid::Offset* img,
                        double& best) const;
-  std::size_t earliest_avx2(std::int32_t i, std::size_t n, const CellGrid::Image* img, bool shifted,
-                            double& best) const;
+  std::size_t earliest_avx2(std::int32_t i, std::size_t n, const CellGrid::Offset* img,
+                            bool shifted, double& best) const;
   std::size_t earliest_avx512(std::int32_t i, std::size_t n, double& best) const;
   std::span<const CellGrid::Image> pending_images(const Ev& e) const;
   void prefetch_cell(std::int32_t c) const;
@@ -324,11 +324,12 @@ class Simulation {
 
   HugeVector<Kin> kin_;
   HugeVector<Ev> ev_;
-  HugeVector<std::int32_t> orig_;        // internal -> caller's index
-  std::vector<Disk> disks_;              // the caller's view, refreshed by sync()
-  std::vector<double> last_collision_;   // per disk, for history-dependent rules (TC)
-  std::vector<std::int32_t> cand_;       // scan scratch: candidate partners
-  std::vector<std::uint16_t> cand_img_;  // and the image each was found through
+  HugeVector<std::int32_t> orig_;         // internal -> caller's index
+  std::vector<Disk> disks_;               // the caller's view, refreshed by sync()
+  std::vector<double> last_collision_;    // per disk, for history-dependent rules (TC)
+  std::vector<std::int32_t> cand_;        // scan scratch: candidate partners
+  std::vector<std::uint16_t> cand_img_;   // and the image each was found through
+  std::vector<CellGrid::Offset> shifts_;  // scan scratch: the shift of each image, by tag
   double diameter_, sigma2_;
   Boundaries box_;
   CollisionRule rule_;
@@ -360,6 +361,17 @@ class Simulation {
   std::uint32_t stamp_ = 0;
   std::uint32_t stamp_refresh_ = kStampRefresh;
   void refresh_stamps();
+  // What disks_ was last synced from (sync() skips a copy that would change nothing):
+  // events_total_, view_version_ (bumped by whatever rewrites a disk's cell or stamp without
+  // an event: a stamp refresh, every rebuild, a restore) and the clock. The constructor's view
+  // holds no valid mark.
+  struct SyncMark {
+    std::uint64_t events = ~std::uint64_t{0}, version = 0;
+    double now = 0.0, origin = 0.0;
+    bool operator==(const SyncMark&) const = default;
+  };
+  SyncMark synced_;
+  std::uint64_t view_version_ = 0;
   // load_state_for_rebuild() ran and no rebuild since: nothing is in the grid or predicted.
   bool rebuild_pending_ = false;
   void restore_disks(const EngineState& s);  // the part of a load both kinds share

@@ -7,8 +7,7 @@ namespace hardshock {
 
 CollapseGuard::CollapseGuard(std::size_t n, std::uint32_t max_burst, double window_fraction,
                              double time_origin)
-    : burst_start_(n, -std::numeric_limits<double>::infinity()),
-      burst_count_(n, 0),
+    : burst_(n, Burst{-std::numeric_limits<double>::infinity(), 0}),
       max_burst_(max_burst),
       fraction_(window_fraction),
       window_(window_fraction),
@@ -20,14 +19,15 @@ void CollapseGuard::set_mean_free_time(double tau) {
 
 void CollapseGuard::count(std::int32_t disk, const PairImpact& p) {
   const auto k = static_cast<std::size_t>(disk);
-  if (p.time - burst_start_[k] <= window_) {
-    ++burst_count_[k];
+  Burst& b = burst_[k];
+  if (p.time - b.start <= window_) {
+    ++b.count;
   } else {
-    burst_start_[k] = p.time;
-    burst_count_[k] = 1;
+    b.start = p.time;
+    b.count = 1;
   }
-  if (burst_count_[k] > max_seen_) max_seen_ = burst_count_[k];
-  if (burst_count_[k] > max_burst_) {
+  if (b.count > max_seen_) max_seen_ = b.count;
+  if (b.count > max_burst_) {
     char buf[512];
     const double t = p.time - origin_;
     std::snprintf(
@@ -36,8 +36,8 @@ void CollapseGuard::count(std::int32_t disk, const PairImpact& p) {
         "(%s%s%u collisions of disk %d within %.3g tau1, eps = %.3g): the run stopped and wrote "
         "nothing; use collision.model = \"tc\" (Luding & McNamara 1998) or a larger restitution",
         t, p.x, p.y, static_cast<int>(p.i), static_cast<int>(p.j), label_.c_str(),
-        label_.empty() ? "" : ", ", static_cast<unsigned>(burst_count_[k]), static_cast<int>(disk),
-        p.time - burst_start_[k], p.restitution);
+        label_.empty() ? "" : ", ", static_cast<unsigned>(b.count), static_cast<int>(disk),
+        p.time - b.start, p.restitution);
     InelasticCollapseError e(buf);
     e.time = t;
     e.i = p.i;

@@ -52,8 +52,14 @@ class CollapseGuard : public CollisionObserver {
  private:
   void count(std::int32_t disk, const PairImpact& impact);
 
-  std::vector<double> burst_start_;
-  std::vector<std::uint32_t> burst_count_;
+  // Per disk (the caller's index): when its current burst began and how many collisions it
+  // holds. One record, so a collision reads one line per disk, not two (in a 120,000-disk
+  // shock the two arrays' misses were 4% of the run).
+  struct Burst {
+    double start;
+    std::uint32_t count;
+  };
+  std::vector<Burst> burst_;
   std::uint32_t max_burst_;
   double fraction_, window_, origin_;
   std::uint32_t max_seen_ = 0;

@@ -477,8 +477,10 @@ TEST(CellGrid, ImagesCarryTheRightPeriodicShift) {
       const std::int32_t a = grid.locate(x, y), b = grid.locate(x2, y2);
       ++tested;
       bool found = false;
-      for (const auto& im : grid.images(grid.cell_class(a)))
-        if (a + im.delta == b && std::hypot(x - (x2 + im.sx), y - (y2 + im.sy)) < d) found = true;
+      for (const auto& im : grid.images(grid.cell_class(a))) {
+        const auto& o = grid.offset(im);
+        if (a + im.delta == b && std::hypot(x - (x2 + o.sx), y - (y2 + o.sy)) < d) found = true;
+      }
       ASSERT_TRUE(found) << "points (" << x << ", " << y << ") in cell " << a << " and (" << x2
                          << ", " << y2 << ") in cell " << b << ", " << rr << " apart: no image of "
                          << b << " brings them within d";
@@ -508,16 +510,22 @@ TEST(CellGrid, FreshImagesCoverTheNewCellsImages) {
           if (t == CellGrid::kNone) continue;
           const double wx = wrapped && f < 2 ? (f == 1 ? c.g.lx : -c.g.lx) : 0.0;
           const double wy = wrapped && f >= 2 ? (f == 3 ? c.g.ly : -c.g.ly) : 0.0;
-          for (const auto& need : grid.images(grid.cell_class(t))) {
-            const std::int32_t target = t + need.delta;
+          for (const auto& im_need : grid.images(grid.cell_class(t))) {
+            const std::int32_t target = t + im_need.delta;
+            const auto& need = grid.offset(im_need);
             bool ok = false;
-            for (const auto& old : grid.images(k))
+            for (const auto& im_old : grid.images(k)) {
+              const auto& old = grid.offset(im_old);
+              ok = ok || (cell + im_old.delta == target &&
+                          std::abs(old.sx - wx - need.sx) < 1e-9 * c.g.lx &&
+                          std::abs(old.sy - wy - need.sy) < 1e-9 * c.g.ly);
+            }
+            for (const auto& im_fr : grid.fresh_images(k, f)) {
+              const auto& fr = grid.offset(im_fr);
               ok = ok ||
-                   (cell + old.delta == target && std::abs(old.sx - wx - need.sx) < 1e-9 * c.g.lx &&
-                    std::abs(old.sy - wy - need.sy) < 1e-9 * c.g.ly);
-            for (const auto& fr : grid.fresh_images(k, f))
-              ok = ok || (cell + fr.delta == target && std::abs(fr.sx - need.sx) < 1e-9 * c.g.lx &&
-                          std::abs(fr.sy - need.sy) < 1e-9 * c.g.ly);
+                   (cell + im_fr.delta == target && std::abs(fr.sx - need.sx) < 1e-9 * c.g.lx &&
+                    std::abs(fr.sy - need.sy) < 1e-9 * c.g.ly);
+            }
             ASSERT_TRUE(ok) << "cell " << cell << " face " << f << " -> " << t << ": image (cell "
                             << target << ", " << need.sx << ", " << need.sy
                             << ") is neither old nor fresh";

@@ -959,3 +959,71 @@ TEST(Crowding, CrowdedCellsThatAreSeveralImagesScanInBoundsAndStayOverlapFree) {
   EXPECT_GT(sim.counters().collisions + sim.counters().wall_collisions, 0u);
   EXPECT_NEAR(sim.kinetic_energy(), e0, 1e-12 * e0);
 }
+
+// ------------------------------------------------------------------ the caller's view
+
+namespace {
+
+// Copies disks() when it runs, at fixed times.
+struct ViewTaker : SystemEvent {
+  std::vector<double> times;
+  std::size_t next = 0;
+  std::vector<std::vector<Disk>> seen;
+  explicit ViewTaker(std::vector<double> t) : times(std::move(t)) {}
+  double next_time() const override { return next < times.size() ? times[next] : kNever; }
+  void execute(Simulation& sim) override {
+    seen.push_back(sim.disks());
+    ++next;
+  }
+  static constexpr double kNever = Simulation::kNever;
+};
+
+void expect_same_view(const std::vector<Disk>& a, const std::vector<Disk>& b, const char* what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a[k].x, b[k].x) << what << ", disk " << k;
+    ASSERT_EQ(a[k].y, b[k].y) << what << ", disk " << k;
+    ASSERT_EQ(a[k].vx, b[k].vx) << what << ", disk " << k;
+    ASSERT_EQ(a[k].t, b[k].t) << what << ", disk " << k;
+    ASSERT_EQ(a[k].count, b[k].count) << what << ", disk " << k;
+    ASSERT_EQ(a[k].cell, b[k].cell) << what << ", disk " << k;
+  }
+}
+
+}  // namespace
+
+// sync() skips the copy when nothing it shows has changed. What a system event sees must not
+// depend on that: a second observer at the same times sees what one alone sees, and a rebuild
+// between events (new cells, every stamp restarted at 0) shows in the next view.
+TEST(CallerView, SharedSystemEventTimesAndRebuildsShowTheStateNow) {
+  const Config cfg = gas_config(400, 0.2, false);
+  const std::vector<double> times = {0.5, 1.0, 1.0, 1.5};
+  auto alone = make_simulation(cfg, 5);
+  auto both = make_simulation(cfg, 5);
+  ViewTaker solo(times), first(times), second(times);
+  SystemEvent* one[] = {&solo};
+  SystemEvent* two[] = {&first, &second};
+  alone->run_until(2.0, one);
+  both->run_until(2.0, two);
+  ASSERT_EQ(solo.seen.size(), times.size());
+  ASSERT_EQ(second.seen.size(), times.size());
+  for (std::size_t s = 0; s < times.size(); ++s) {
+    expect_same_view(solo.seen[s], first.seen[s], "the first of two observers");
+    expect_same_view(solo.seen[s], second.seen[s], "the second of two observers");
+  }
+
+  // A rebuild with no event since the last view: cells and stamps change all the same.
+  auto sim = make_simulation(cfg, 5);
+  sim->run_until(1.0);
+  std::size_t stamped = 0;
+  for (const Disk& d : sim->disks()) stamped += d.count != 0;
+  ASSERT_GT(stamped, 0u) << "the test needs disks whose stamp a rebuild restarts";
+  sim->regrid_profile(0.5);
+  sim->sync();
+  for (std::size_t k = 0; k < sim->disks().size(); ++k) {
+    const Disk& d = sim->disks()[k];
+    ASSERT_EQ(d.count, 0u) << "disk " << k << ": the view kept its stamp from before the rebuild";
+    const std::int32_t cell = sim->grid().locate(d.x - sim->grid_origin(), d.y);
+    ASSERT_EQ(d.cell, cell) << "disk " << k << ": the view kept its cell from before the rebuild";
+  }
+}

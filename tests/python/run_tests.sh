@@ -33,6 +33,9 @@ if ! $PY -c 'import numpy, matplotlib, h5py' 2>/dev/null; then
 fi
 export MPLBACKEND=Agg
 export PYTHONDONTWRITEBYTECODE=1
+# A crash in a native library (a figure script once died with SIGSEGV under ctest -j2, not
+# reproduced) then prints the Python stack of every thread to the script's .err log.
+export PYTHONFAULTHANDLER=1
 export HARDSHOCK_BIN="$HS"
 
 TMP=$(mktemp -d "${TMPDIR:-/tmp}/hardshock_pytest.XXXXXX")
