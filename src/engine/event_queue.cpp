@@ -2,18 +2,30 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace hardshock {
 
-void CalendarQueue::reset(std::size_t n, double t0, double width) {
+void CalendarQueue::reset(std::size_t n, double t0, double width, int fine_log2) {
   node_.assign(n, Node{kNever, kNone, kNone});
   // Twice as many buckets as ids (a power of two): at kEventsPerBucket events popped per bucket
   // the window spans about 16 events per id, so predictions rarely land in the overflow (fewer
-  // buckets measured slower at N = 10^6, though they would save 6 bytes per disk).
+  // buckets measured slower at N = 10^6).
   std::size_t nb = 16;
-  while (nb < 2 * n) nb *= 2;
-  bucket_head_.assign(nb, kNone);
+  int log_nb = 4;
+  while (nb < 2 * n) {
+    nb *= 2;
+    ++log_nb;
+  }
   nb_ = static_cast<double>(nb);
+  nb_int_ = static_cast<std::int32_t>(nb);
+  if (fine_log2 == kAutoSpans) fine_log2 = n >= kFarTierMinIds ? kFineBucketsLog2 : log_nb;
+  fine_log_ = std::clamp(fine_log2, 0, log_nb);
+  fine_mask_ = (std::int32_t{1} << fine_log_) - 1;
+  bucket_head_.assign(std::size_t{1} << fine_log_, kNone);
+  spans_.assign(nb >> fine_log_, Span{});
+  clear_far();
+  span_ = 0;
   cur_.clear();
   lo_ = 0;
   overflow_head_ = kNone;
@@ -37,7 +49,7 @@ void CalendarQueue::unlink(std::int32_t id) {
   else if (p == kOverflowHead)
     overflow_head_ = nx;
   else
-    bucket_head_[kBucketHead - p] = nx;
+    head_of(kBucketHead - p) = nx;
   if (nx >= 0) node_[nx].prev = p;  // a new head inherits the head code
 }
 
@@ -92,7 +104,13 @@ void CalendarQueue::insert(std::int32_t id, double t) {
   std::int32_t* head;
   if (k < nb_) {
     const auto b = static_cast<std::int32_t>(k);
-    head = &bucket_head_[b];
+    if ((b >> fine_log_) != span_) {  // a later span: append, touching nothing of other ids
+      n.prev = kFar;
+      n.next = kNone;
+      append_far(b >> fine_log_, {t, id});
+      return;
+    }
+    head = &head_of(b);
     n.prev = kBucketHead - b;
   } else {
     head = &overflow_head_;
@@ -108,7 +126,7 @@ void CalendarQueue::remove(std::int32_t id) {
   if (n.prev == kNone) return;
   if (n.prev == kHeap)
     cur_erase(id);
-  else
+  else if (n.prev != kFar)  // a far entry is left behind, stale (see load_span)
     unlink(id);
   n.prev = kNone;
   n.next = kNone;
@@ -121,6 +139,8 @@ void CalendarQueue::update(std::int32_t id, double t) {
   if (n.prev == kHeap) {
     cur_erase(id);
     --count_;
+  } else if (n.prev == kFar) {
+    --count_;  // its entry stays behind, stale (see load_span)
   } else if (n.prev != kNone) {
     unlink(id);
     --count_;
@@ -138,10 +158,12 @@ void CalendarQueue::update(std::int32_t id, double t) {
 bool CalendarQueue::load_next_bucket() {
   ++current_;
   current_end_ = current_ + 1.0;
-  if (current_ >= static_cast<std::int32_t>(bucket_head_.size())) return false;
-  std::int32_t id = bucket_head_[current_];
+  if (current_ >= nb_int_) return false;
+  if ((current_ & fine_mask_) == 0) load_span(current_ >> fine_log_);
+  std::int32_t& head = head_of(current_);
+  std::int32_t id = head;
   if (id == kNone) return true;
-  bucket_head_[current_] = kNone;
+  head = kNone;
   // The block is empty when a bucket is loaded (top() found nothing).
   cur_.clear();
   lo_ = 0;
@@ -168,6 +190,72 @@ bool CalendarQueue::load_next_bucket() {
   return true;
 }
 
+// The calendar enters span `span`: its far entries that are still their disk's event go to the
+// span's buckets, the others (replaced meanwhile) are dropped. An entry is live when its node
+// still waits in the far tier at the entry's time. Two entries can pass that test only when
+// the event moved away and came back to the very same time, so into the same bucket: the first
+// links the node (which then no longer waits far) and the second is dropped. The nodes are read
+// in entry order, prefetched a few entries ahead.
+void CalendarQueue::load_span(std::int32_t span) {
+  span_ = span;
+  Span& sp = spans_[static_cast<std::size_t>(span)];
+  constexpr std::int32_t kAhead = 8;
+  for (std::int32_t c = sp.head; c >= 0;) {
+    Chunk& ch = chunks_[static_cast<std::size_t>(c)];
+    if (ch.next >= 0) __builtin_prefetch(&chunks_[static_cast<std::size_t>(ch.next)]);
+    for (std::int32_t q = 0; q < ch.fill; ++q) {
+      if (q + kAhead < ch.fill) __builtin_prefetch(&node_[ch.entry[q + kAhead].id]);
+      const Far& e = ch.entry[q];
+      Node& n = node_[e.id];
+      if (n.prev != kFar || n.time != e.time) continue;
+      const auto b = static_cast<std::int32_t>(bucket_key(e.time));
+      if ((b >> fine_log_) != span) throw std::logic_error("CalendarQueue: far entry off its span");
+      std::int32_t& head = head_of(b);
+      n.prev = kBucketHead - b;
+      n.next = head;
+      if (head >= 0) node_[head].prev = e.id;
+      head = e.id;
+    }
+    const std::int32_t next = ch.next;
+    ch.next = free_chunk_;  // back to the pool
+    free_chunk_ = c;
+    c = next;
+  }
+  sp = Span{};
+}
+
+void CalendarQueue::append_far(std::int32_t span, const Far& e) {
+  Span& sp = spans_[static_cast<std::size_t>(span)];
+  if (sp.tail < 0 || chunks_[static_cast<std::size_t>(sp.tail)].fill == kChunkEntries) {
+    std::int32_t c = free_chunk_;
+    if (c >= 0) {
+      free_chunk_ = chunks_[static_cast<std::size_t>(c)].next;
+    } else {
+      c = static_cast<std::int32_t>(chunks_.size());
+      chunks_.emplace_back();
+    }
+    Chunk& ch = chunks_[static_cast<std::size_t>(c)];
+    ch.next = -1;
+    ch.fill = 0;
+    if (sp.tail >= 0)
+      chunks_[static_cast<std::size_t>(sp.tail)].next = c;
+    else
+      sp.head = c;
+    sp.tail = c;
+  }
+  Chunk& ch = chunks_[static_cast<std::size_t>(sp.tail)];
+  ch.entry[ch.fill++] = e;
+}
+
+// Every chunk back to the pool (the spans are empty).
+void CalendarQueue::clear_far() {
+  free_chunk_ = -1;
+  for (std::size_t c = chunks_.size(); c-- > 0;) {
+    chunks_[c].next = free_chunk_;
+    free_chunk_ = static_cast<std::int32_t>(c);
+  }
+}
+
 void CalendarQueue::new_window() {
   // Every bucket is consumed; only the overflow remains. Re-tune the width to the measured
   // event rate (about kEventsPerBucket popped per bucket), start the window at the earliest event.
@@ -186,6 +274,7 @@ void CalendarQueue::new_window() {
   t0_ = tmin;
   current_ = 0;
   current_end_ = 1.0;
+  span_ = 0;  // every span's buckets and far entries were read on the way here
   walk_bucket_ = 0;
   walk_id_ = -1;
   std::int32_t id = overflow_head_;
@@ -213,15 +302,15 @@ std::int32_t CalendarQueue::top_slow() {
 std::int32_t CalendarQueue::walk_ahead() {
   if (walk_id_ >= 0) walk_id_ = node_[walk_id_].next;  // prefetched by the previous step
   if (walk_id_ < 0) {
-    // On to the next bucket (at least one past the current block).
-    const auto nb = static_cast<std::int32_t>(bucket_head_.size());
+    // On to the next bucket (at least one past the current block), within the present span.
+    const std::int32_t end = std::min(nb_int_, (span_ + 1) << fine_log_);
     walk_bucket_ = std::max(walk_bucket_ + 1, current_ + 1);
-    if (walk_bucket_ >= nb) {
-      walk_bucket_ = nb;
+    if (walk_bucket_ >= end) {
+      walk_bucket_ = end;
       return -1;
     }
-    if (walk_bucket_ + 8 < nb) __builtin_prefetch(&bucket_head_[walk_bucket_ + 8]);
-    walk_id_ = bucket_head_[walk_bucket_];
+    if (walk_bucket_ + 8 < end) __builtin_prefetch(&head_of(walk_bucket_ + 8));
+    walk_id_ = head_of(walk_bucket_);
     if (walk_id_ < 0) return -1;
   }
   __builtin_prefetch(&node_[walk_id_]);
@@ -236,7 +325,7 @@ void CalendarQueue::shift(double dt) {
     keys[id] = node_[id].prev == kNone ? kNever : node_[id].time;
   const double width = width_;
   const std::uint64_t popped = popped_in_window_;
-  reset(node_.size(), t0_ + current_ * width - dt, width);
+  reset(node_.size(), t0_ + current_ * width - dt, width, fine_log_);
   popped_in_window_ = popped;
   for (std::size_t id = 0; id < keys.size(); ++id)
     if (keys[id] != kNever) update(static_cast<std::int32_t>(id), keys[id] - dt);
@@ -255,6 +344,11 @@ void CalendarQueue::permute(const std::vector<std::int32_t>& new_of_old) {
   }
   node_.swap(node);
   for (std::int32_t& h : bucket_head_) h = map(h);
+  for (const Span& sp : spans_)  // stale entries too: they stay with their disk's node
+    for (std::int32_t c = sp.head; c >= 0; c = chunks_[static_cast<std::size_t>(c)].next) {
+      Chunk& ch = chunks_[static_cast<std::size_t>(c)];
+      for (std::int32_t q = 0; q < ch.fill; ++q) ch.entry[q].id = new_of_old[ch.entry[q].id];
+    }
   overflow_head_ = map(overflow_head_);
   for (auto it = cur_.begin() + static_cast<std::ptrdiff_t>(lo_); it != cur_.end(); ++it)
     it->id = map(it->id);

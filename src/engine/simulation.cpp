@@ -821,7 +821,7 @@ void Simulation::predict_all() {
   ++stamp_;  // after every change so far, before every later one
   // First pass on a provisional queue to learn the event times, then size the calendar. The
   // provisional width is tiny: every event lands in the overflow list, O(1) each.
-  queue_.reset(kin_.size(), now_, 1e-300);
+  queue_.reset(kin_.size(), now_, 1e-300, queue_spans_);
   // The event rate is sum 1/dt over the disks (harmonic, not n / mean dt: in a shock the dense
   // gas by the piston sets the rate while the dilute gas ahead dominates the mean dt, and a
   // width from the mean would put thousands of events in a bucket until the window re-tunes).
@@ -834,7 +834,7 @@ void Simulation::predict_all() {
   const double width = rate > 0 ? std::max(1e-300, CalendarQueue::kEventsPerBucket / rate) : 1.0;
   std::vector<double> times(n);
   for (std::int32_t i = 0; i < n; ++i) times[i] = queue_.time(i);
-  queue_.reset(kin_.size(), now_, width);
+  queue_.reset(kin_.size(), now_, width, queue_spans_);
   for (std::int32_t i = 0; i < n; ++i)
     if (times[i] < kNever) queue_.update(i, times[i]);
 }

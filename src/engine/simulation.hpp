@@ -201,6 +201,12 @@ class Simulation {
   EngineState save_state_for_rebuild() const;
   void load_state_for_rebuild(const EngineState& s);
 
+  /// The calendar's buckets per span, as log2 (engine/event_queue.hpp), from the next grid
+  /// rebuild on: CalendarQueue::kAutoSpans (the default: the far tier from kFarTierMinIds
+  /// disks) or a fixed one, for tests that run the far tier with few disks. The queue's layout
+  /// never changes a run (tested): events pop in (time, disk) order whatever tier they wait in.
+  void set_queue_spans(int log2) { queue_spans_ = log2; }
+
   /// Stamps restart (with every prediction made afresh) when they reach this many events; a
   /// smaller period than the default 2^30 is for tests of that restart.
   static constexpr std::uint32_t kStampRefresh = 1u << 30;
@@ -360,6 +366,7 @@ class Simulation {
   // whenever it reaches kStampRefresh, so it never wraps.
   std::uint32_t stamp_ = 0;
   std::uint32_t stamp_refresh_ = kStampRefresh;
+  int queue_spans_ = CalendarQueue::kAutoSpans;
   void refresh_stamps();
   // What disks_ was last synced from (sync() skips a copy that would change nothing):
   // events_total_, view_version_ (bumped by whatever rewrites a disk's cell or stamp without

@@ -1,7 +1,7 @@
-// CalendarQueue (engine/event_queue.hpp) against a reference priority structure (std::set of
-// (time, id) plus a map id -> time) under heavy random traffic: inserts, updates in both
-// directions, kNever removals, remove(), pops, equal times, times spread over many calendar
-// windows (so the overflow list and the width re-tuning are exercised), and clock rebasing
+// CalendarQueue (engine/event_queue.hpp), in each of its tier layouts, against a reference priority
+// structure (std::set of (time, id) plus a map id -> time) under heavy random traffic: inserts,
+// updates in both directions, kNever removals, remove(), pops, equal times, times spread over many
+// calendar windows (so the overflow list and the width re-tuning are exercised), and clock rebasing
 // with shift(). Times are engine-clock tau1.
 #include "engine/event_queue.hpp"
 
@@ -14,6 +14,7 @@
 #include <map>
 #include <random>
 #include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -104,11 +105,23 @@ double draw_time(std::mt19937_64& rng, double clock, double window, const Refere
   return clock - window * 0.05 * u(rng);  // slightly in the past
 }
 
+// Every test runs with the queue's own tiers (kAutoSpans: lists throughout for these sizes),
+// with one bucket per span (every event beyond the current bucket waits in the far tier) and
+// with spans of 8 buckets.
+class Queue : public ::testing::TestWithParam<int> {};
+
 }  // namespace
 
-TEST(CalendarQueue, EmptyQueue) {
+INSTANTIATE_TEST_SUITE_P(Spans, Queue, ::testing::Values(CalendarQueue::kAutoSpans, 0, 3),
+                         [](const ::testing::TestParamInfo<int>& p) {
+                           return p.param == CalendarQueue::kAutoSpans
+                                      ? std::string("auto")
+                                      : "log2_" + std::to_string(p.param);
+                         });
+
+TEST_P(Queue, EmptyQueue) {
   CalendarQueue q;
-  q.reset(10, 0.0, 1.0);
+  q.reset(10, 0.0, 1.0, GetParam());
   EXPECT_EQ(q.size(), 0u);
   EXPECT_EQ(q.top(), -1);
   EXPECT_EQ(q.top_time(), kNever);
@@ -121,11 +134,11 @@ TEST(CalendarQueue, EmptyQueue) {
   EXPECT_EQ(q.size(), 0u);
 }
 
-TEST(CalendarQueue, DrainsInNonDecreasingOrder) {
+TEST_P(Queue, DrainsInNonDecreasingOrder) {
   std::mt19937_64 rng(1);
   const std::int32_t n = 5000;
   CalendarQueue q;
-  q.reset(n, 0.0, 1e-3);
+  q.reset(n, 0.0, 1e-3, GetParam());
   std::vector<double> keys(n);
   for (std::int32_t i = 0; i < n; ++i) {
     // Log-uniform over eight decades: a few buckets hold many keys, most windows are empty.
@@ -147,10 +160,10 @@ TEST(CalendarQueue, DrainsInNonDecreasingOrder) {
   EXPECT_EQ(q.top(), -1);
 }
 
-TEST(CalendarQueue, AllKeysEqual) {
+TEST_P(Queue, AllKeysEqual) {
   const std::int32_t n = 1000;
   CalendarQueue q;
-  q.reset(n, 0.0, 0.5);
+  q.reset(n, 0.0, 0.5, GetParam());
   for (std::int32_t i = 0; i < n; ++i) q.update(i, 3.25);
   std::set<std::int32_t> ids;
   while (q.size() > 0) {
@@ -162,10 +175,10 @@ TEST(CalendarQueue, AllKeysEqual) {
   EXPECT_EQ(ids.size(), static_cast<std::size_t>(n));
 }
 
-TEST(CalendarQueue, KeysBeforeTheWindowStartAndAtBucketEdges) {
+TEST_P(Queue, KeysBeforeTheWindowStartAndAtBucketEdges) {
   CalendarQueue q;
   const double w = 0.1;
-  q.reset(64, 10.0, w);
+  q.reset(64, 10.0, w, GetParam());
   Reference ref;
   // Exactly on bucket edges, and before t0.
   for (std::int32_t i = 0; i < 32; ++i) {
@@ -189,21 +202,23 @@ TEST(CalendarQueue, KeysBeforeTheWindowStartAndAtBucketEdges) {
 
 // The central test: a long random mix of every operation except remove() (see below), compared
 // after every step with the reference.
-TEST(CalendarQueue, RandomTrafficWithShiftMatchesReference) {
+TEST_P(Queue, RandomTrafficWithShiftMatchesReference) {
   for (std::uint64_t seed : {2u, 3u, 4u}) {
     std::mt19937_64 rng(seed);
     const std::int32_t n = 3000;
     CalendarQueue q;
     // Deliberately mis-sized initial width: the queue must re-tune itself.
     const double width = seed == 2 ? 1e-4 : seed == 3 ? 1.0 : 0.01;
-    q.reset(n, 0.0, width);
+    q.reset(n, 0.0, width, GetParam());
     Reference ref;
     double clock = 0.0;
     const double window = 5.0;  // the scale of the time draws
     std::uniform_real_distribution<double> u(0.0, 1.0);
     std::uniform_int_distribution<std::int32_t> pick(0, n - 1);
     int shifts = 0;
+    std::size_t most_far = 0;
     for (int step = 0; step < 300000; ++step) {
+      if (step % 1000 == 0) most_far = std::max(most_far, q.far_entries());
       const double r = u(rng);
       if (r < 0.45) {
         const std::int32_t id = pick(rng);
@@ -235,6 +250,10 @@ TEST(CalendarQueue, RandomTrafficWithShiftMatchesReference) {
       ASSERT_TRUE(top_matches(q, ref)) << "seed " << seed << " step " << step;
     }
     EXPECT_GT(shifts, 50);
+    if (GetParam() != CalendarQueue::kAutoSpans)
+      EXPECT_GT(most_far, 100u) << "the far tier was not exercised";
+    else
+      EXPECT_EQ(most_far, 0u) << n << " ids: below kFarTierMinIds there is no far tier";
     // Every key is still where the reference says.
     for (std::int32_t id = 0; id < n; ++id) ASSERT_EQ(q.time(id), ref.time(id)) << "id " << id;
     // Drain.
@@ -248,7 +267,7 @@ TEST(CalendarQueue, RandomTrafficWithShiftMatchesReference) {
   }
 }
 
-TEST(CalendarQueue, PopsInTimeThenIdOrderThroughPermutesAndShifts) {
+TEST_P(Queue, PopsInTimeThenIdOrderThroughPermutesAndShifts) {
   // The engine's determinism needs more than "a smallest key": equal keys pop in id order, and
   // a relabelling of the ids (the engine's spatial re-sort) or a clock rebase keeps that order.
   // Ties are frequent here (keys on a coarse grid of times).
@@ -256,7 +275,7 @@ TEST(CalendarQueue, PopsInTimeThenIdOrderThroughPermutesAndShifts) {
     std::mt19937_64 rng(seed);
     const std::int32_t n = 1500;
     CalendarQueue q;
-    q.reset(n, 0.0, seed == 7 ? 1e-3 : 0.3);
+    q.reset(n, 0.0, seed == 7 ? 1e-3 : 0.3, GetParam());
     Reference ref;
     double clock = 0.0;
     std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -308,11 +327,11 @@ TEST(CalendarQueue, PopsInTimeThenIdOrderThroughPermutesAndShifts) {
   }
 }
 
-TEST(CalendarQueue, RandomTrafficWithRemoveMatchesReference) {
+TEST_P(Queue, RandomTrafficWithRemoveMatchesReference) {
   std::mt19937_64 rng(5);
   const std::int32_t n = 2000;
   CalendarQueue q;
-  q.reset(n, 0.0, 0.01);
+  q.reset(n, 0.0, 0.01, GetParam());
   Reference ref;
   double clock = 0.0;
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -340,13 +359,13 @@ TEST(CalendarQueue, RandomTrafficWithRemoveMatchesReference) {
   }
 }
 
-TEST(CalendarQueue, EventRateChangingByDecadesStaysOrdered) {
+TEST_P(Queue, EventRateChangingByDecadesStaysOrdered) {
   // A gas that heats and cools: the spacing of new events changes by 1e6 up and down, so the
   // bucket width must re-tune over many windows without ever misordering.
   std::mt19937_64 rng(6);
   const std::int32_t n = 1000;
   CalendarQueue q;
-  q.reset(n, 0.0, 1e-3);
+  q.reset(n, 0.0, 1e-3, GetParam());
   Reference ref;
   std::exponential_distribution<double> ex(1.0);
   for (std::int32_t i = 0; i < n; ++i) {
@@ -370,11 +389,11 @@ TEST(CalendarQueue, EventRateChangingByDecadesStaysOrdered) {
   EXPECT_TRUE(std::isfinite(w));
 }
 
-TEST(CalendarQueue, ShiftKeepsKeysAndOrder) {
+TEST_P(Queue, ShiftKeepsKeysAndOrder) {
   std::mt19937_64 rng(8);
   const std::int32_t n = 500;
   CalendarQueue q;
-  q.reset(n, 0.0, 0.05);
+  q.reset(n, 0.0, 0.05, GetParam());
   Reference ref;
   for (std::int32_t i = 0; i < n; ++i) {
     if (i % 5 == 0) continue;  // some ids never queued
@@ -403,9 +422,9 @@ TEST(CalendarQueue, ShiftKeepsKeysAndOrder) {
 
 // remove(id) and then a clock rebase: the removed id must stay removed. (Found failing: remove()
 // leaves time_[id] at the old key and shift() re-inserts every id whose key is finite.)
-TEST(CalendarQueue, RemovedIdStaysRemovedAcrossShift) {
+TEST_P(Queue, RemovedIdStaysRemovedAcrossShift) {
   CalendarQueue q;
-  q.reset(8, 0.0, 0.1);
+  q.reset(8, 0.0, 0.1, GetParam());
   q.update(0, 1.0);
   q.update(1, 2.0);
   q.update(2, 3.0);
@@ -420,4 +439,27 @@ TEST(CalendarQueue, RemovedIdStaysRemovedAcrossShift) {
     q.update(id, kNever);
   }
   EXPECT_EQ(order, (std::vector<std::int32_t>{0, 2}));
+}
+
+// A far entry left behind stays dead, also when its disk's event comes back to the very same
+// time in the same span (two entries then match the node: the first links it), so the
+// event pops once.
+TEST_P(Queue, AnEventMovedAwayAndBackToTheSameTimePopsOnce) {
+  CalendarQueue q;
+  q.reset(16, 0.0, 1.0, GetParam());
+  q.update(1, 5.5);
+  q.update(1, 9.5);
+  q.update(1, 5.5);
+  q.update(2, 6.25);
+  q.update(1, 5.5);  // the same time again, with no move in between
+  std::vector<std::pair<double, std::int32_t>> popped;
+  while (q.top() >= 0) {
+    const std::int32_t id = q.top();
+    popped.push_back({q.time(id), id});
+    q.update(id, kNever);
+    ASSERT_LE(popped.size(), 2u) << "id " << id << " popped again at " << popped.back().first;
+  }
+  const std::vector<std::pair<double, std::int32_t>> want = {{5.5, 1}, {6.25, 2}};
+  EXPECT_EQ(popped, want);
+  EXPECT_EQ(q.size(), 0u);
 }

@@ -628,6 +628,30 @@ TEST(Determinism, EveryPairKernelGivesTheSameRun) {
   }
 }
 
+// The calendar's far tier (engine/event_queue.hpp: from 2^19 disks, appends instead of list
+// links for events beyond the present span) must never change a run: events pop in (time,
+// disk) order whichever tier they waited in. Here with spans of one and of 8 buckets against
+// the lists alone, through re-sorts (the far entries are renamed), clock rebases (the queue is
+// rebuilt) and regrids; a walled box adds wall events, the periodic box shifted images.
+TEST(Determinism, EveryCalendarLayoutGivesTheSameRun) {
+  for (const bool periodic_box : {true, false}) {
+    const Config cfg = gas_config(3000, 0.3, periodic_box);
+    std::vector<RunRecord> runs;
+    for (const int spans : {CalendarQueue::kAutoSpans, 0, 3}) {
+      auto sim = make_simulation(cfg, 23);
+      sim->set_queue_spans(spans);
+      sim->regrid_uniform();  // the queue rebuilt in this layout
+      runs.push_back(record_run(*sim, 40.0, 0.7));
+      ASSERT_GT(runs.back().rec.impacts.size(), 20000u);
+    }
+    for (std::size_t k = 1; k < runs.size(); ++k) {
+      SCOPED_TRACE("layout " + std::to_string(k) + " against the lists, periodic " +
+                   std::to_string(periodic_box));
+      expect_same_run(runs[0], runs[k]);
+    }
+  }
+}
+
 // Prefetching only moves data towards the core: no depth, and no switching between depths in
 // the middle of a run (the tuner's trials, shortened here so that they switch hundreds of
 // times), may change a run. Light and deep walk the calendar's buckets ahead; the run goes
