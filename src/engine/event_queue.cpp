@@ -18,7 +18,6 @@ void CalendarQueue::reset(std::size_t n, double t0, double width, int fine_log2)
     ++log_nb;
   }
   nb_ = static_cast<double>(nb);
-  nb_int_ = static_cast<std::int32_t>(nb);
   if (fine_log2 == kAutoSpans) fine_log2 = n >= kFarTierMinIds ? kFineBucketsLog2 : log_nb;
   fine_log_ = std::clamp(fine_log2, 0, log_nb);
   fine_mask_ = (std::int32_t{1} << fine_log_) - 1;
@@ -101,24 +100,18 @@ void CalendarQueue::insert(std::int32_t id, double t) {
     cur_insert(id, t);
     return;
   }
-  std::int32_t* head;
-  if (k < nb_) {
-    const auto b = static_cast<std::int32_t>(k);
-    if ((b >> fine_log_) != span_) {  // a later span: append, touching nothing of other ids
-      n.prev = kFar;
-      n.next = kNone;
-      append_far(b >> fine_log_, {t, id});
-      return;
-    }
-    head = &head_of(b);
-    n.prev = kBucketHead - b;
-  } else {
-    head = &overflow_head_;
-    n.prev = kOverflowHead;
+  if (!(k < nb_)) {
+    push_front(overflow_head_, id, kOverflowHead);
+    return;
   }
-  n.next = *head;
-  if (*head >= 0) node_[*head].prev = id;
-  *head = id;
+  const auto b = static_cast<std::int32_t>(k);
+  if ((b >> fine_log_) != span_) {  // a later span: append, touching nothing of other ids
+    n.prev = kFar;
+    n.next = kNone;
+    append_far(b >> fine_log_, {t, id});
+    return;
+  }
+  push_front(head_of(b), id, kBucketHead - b);
 }
 
 void CalendarQueue::remove(std::int32_t id) {
@@ -158,7 +151,7 @@ void CalendarQueue::update(std::int32_t id, double t) {
 bool CalendarQueue::load_next_bucket() {
   ++current_;
   current_end_ = current_ + 1.0;
-  if (current_ >= nb_int_) return false;
+  if (current_ >= static_cast<std::int32_t>(spans_.size()) << fine_log_) return false;
   if ((current_ & fine_mask_) == 0) load_span(current_ >> fine_log_);
   std::int32_t& head = head_of(current_);
   std::int32_t id = head;
@@ -210,11 +203,7 @@ void CalendarQueue::load_span(std::int32_t span) {
       if (n.prev != kFar || n.time != e.time) continue;
       const auto b = static_cast<std::int32_t>(bucket_key(e.time));
       if ((b >> fine_log_) != span) throw std::logic_error("CalendarQueue: far entry off its span");
-      std::int32_t& head = head_of(b);
-      n.prev = kBucketHead - b;
-      n.next = head;
-      if (head >= 0) node_[head].prev = e.id;
-      head = e.id;
+      push_front(head_of(b), e.id, kBucketHead - b);
     }
     const std::int32_t next = ch.next;
     ch.next = free_chunk_;  // back to the pool
@@ -303,7 +292,7 @@ std::int32_t CalendarQueue::walk_ahead() {
   if (walk_id_ >= 0) walk_id_ = node_[walk_id_].next;  // prefetched by the previous step
   if (walk_id_ < 0) {
     // On to the next bucket (at least one past the current block), within the present span.
-    const std::int32_t end = std::min(nb_int_, (span_ + 1) << fine_log_);
+    const std::int32_t end = (span_ + 1) << fine_log_;
     walk_bucket_ = std::max(walk_bucket_ + 1, current_ + 1);
     if (walk_bucket_ >= end) {
       walk_bucket_ = end;

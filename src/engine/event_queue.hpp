@@ -174,6 +174,14 @@ class CalendarQueue {
   void load_span(std::int32_t span);
   void new_window();
   std::int32_t& head_of(std::int32_t b) { return bucket_head_[b & fine_mask_]; }
+  // Puts id first in the list that starts at `head`; `code` is its node's prev code there.
+  void push_front(std::int32_t& head, std::int32_t id, std::int32_t code) {
+    Node& n = node_[id];
+    n.prev = code;
+    n.next = head;
+    if (head >= 0) node_[head].prev = id;
+    head = id;
+  }
   double bucket_key(double t) const { return (t - t0_) * inv_width_; }
 
   HugeVector<Node> node_;
@@ -183,9 +191,8 @@ class CalendarQueue {
   std::int32_t free_chunk_ = -1;
   int fine_log_ = kFineBucketsLog2;
   std::int32_t fine_mask_ = 0;
-  std::int32_t span_ = 0;     // the present span (current_ >> fine_log_)
-  std::int32_t nb_int_ = 16;  // buckets in the window
-  std::vector<Entry> cur_;    // the current block: entries [lo_, end) live, sorted
+  std::int32_t span_ = 0;   // the present span (current_ >> fine_log_)
+  std::vector<Entry> cur_;  // the current block: entries [lo_, end) live, sorted
   std::size_t lo_ = 0;
   std::int32_t overflow_head_ = kNone;
   std::size_t count_ = 0;

@@ -35,6 +35,16 @@ Config small_shock(double up, const std::string& model) {
   return c;
 }
 
+// Runs c into a fresh directory `name` under the temporary directory and keeps what it wrote.
+fs::path run_kept(const Config& c, const std::string& name, const RunOptions& opt = {}) {
+  const fs::path dir = fs::temp_directory_path() / name;
+  fs::remove_all(dir);
+  io::OutputDir out(dir);
+  run_shock(c, opt, out);
+  out.keep();
+  return dir;
+}
+
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream s;
@@ -65,16 +75,9 @@ TEST(ShockScenario, ThreadCountDoesNotChangeOutputs) {
   c.set("collision.threshold=3");
   std::string fields[2], snaps[2];
   for (unsigned jobs : {1u, 2u}) {
-    const fs::path dir =
-        fs::temp_directory_path() / ("hardshock_shock_jobs" + std::to_string(jobs));
-    fs::remove_all(dir);
-    {
-      io::OutputDir out(dir);
-      RunOptions opt;
-      opt.jobs = jobs;
-      run_shock(c, opt, out);
-      out.keep();
-    }
+    RunOptions opt;
+    opt.jobs = jobs;
+    const fs::path dir = run_kept(c, "hardshock_shock_jobs" + std::to_string(jobs), opt);
     fields[jobs - 1] = slurp(dir / "fields.h5");
     snaps[jobs - 1] = slurp(dir / "snapshots.h5");
     fs::remove_all(dir);
@@ -88,13 +91,7 @@ TEST(ShockScenario, FieldsLayout) {
   Config c = small_shock(5, "elastic");
   c.set("run.realizations=2");
   c.set("sampling.grid_times=[1.0]");
-  const fs::path dir = fs::temp_directory_path() / "hardshock_shock_layout";
-  fs::remove_all(dir);
-  {
-    io::OutputDir out(dir);
-    run_shock(c, RunOptions{}, out);
-    out.keep();
-  }
+  const fs::path dir = run_kept(c, "hardshock_shock_layout");
   auto f = io::h5::File::open_read(dir / "fields.h5");
   const auto t = f.open_dataset("piston_frame/time").read<double>();
   const auto x = f.open_dataset("piston_frame/x").read<double>();
@@ -187,13 +184,7 @@ TEST(ShockScenario, AHaltedRealizationStopsAtTheFirstSampleBeyondTheLine) {
   c.set("run.realizations=3");
   c.validate();
   const double lx = geometry_from(c).lx, line = 0.5 * lx;
-  const fs::path dir = fs::temp_directory_path() / "hardshock_shock_halt";
-  fs::remove_all(dir);
-  {
-    io::OutputDir out(dir);
-    run_shock(c, RunOptions{}, out);
-    out.keep();
-  }
+  const fs::path dir = run_kept(c, "hardshock_shock_halt");
   auto f = io::h5::File::open_read(dir / "fields.h5");
   const auto front = f.open_dataset("shock/front_position_per_realization").read<double>().data;
   const auto piston = f.open_dataset("shock/piston_position").read<double>().data;
