@@ -33,7 +33,7 @@ EngineState Simulation::save_state_for_rebuild() const {
     s.kin[4 * k + 3] = a.vy;
     s.count[k] = ev_[k].changed;
     s.cell[k] = ev_[k].cell;
-    s.orig[k] = orig_[k];
+    s.orig[k] = ev_[k].orig;
   }
   s.last_collision = last_collision_;
   s.now = now_;
@@ -69,8 +69,7 @@ void Simulation::restore_disks(const EngineState& s) {
   }
   for (std::size_t k = 0; k < n; ++k) {
     kin_[k] = Kin{s.kin[4 * k], s.kin[4 * k + 1], s.kin[4 * k + 2], s.kin[4 * k + 3]};
-    ev_[k] = Ev{kNever, -1, 0, s.count[k], -1, kNone};
-    orig_[k] = s.orig[k];
+    ev_[k] = Ev{kNever, -1, 0, s.count[k], -1, kNone, s.orig[k]};
   }
   last_collision_ = s.last_collision;
   now_ = s.now;
@@ -102,7 +101,7 @@ void Simulation::load_state(const EngineState& s) {
   else
     regrid_uniform();
   for (std::size_t k = 0; k < n; ++k)
-    if (ev_[k].cell != s.cell[k] || orig_[k] != s.orig[k])
+    if (ev_[k].cell != s.cell[k] || ev_[k].orig != s.orig[k])
       throw std::runtime_error(
           "checkpoint: the grid rebuild does not reproduce the saved engine state");
   if (next_resort_ != s.next_resort)

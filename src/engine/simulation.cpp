@@ -45,14 +45,12 @@ Simulation::Simulation(std::vector<Disk> disks, double diameter, const Boundarie
   const std::size_t n = disks_.size();
   kin_.resize(n);
   ev_.resize(n);
-  orig_.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     Disk& d = disks_[k];
     d.t = 0.0;
     d.count = 0;
     kin_[k] = Kin{d.x, d.y, d.vx, d.vy};  // engine clock 0: x0 is the position
-    ev_[k] = Ev{kNever, -1, 0, 0, -1, kNone};
-    orig_[k] = static_cast<std::int32_t>(k);
+    ev_[k] = Ev{kNever, -1, 0, 0, -1, kNone, static_cast<std::int32_t>(k)};
   }
   kernel_ = default_pair_kernel();
   set_prefetch(default_prefetch());
@@ -179,7 +177,7 @@ void Simulation::regrid_profile(double bin) {
 }
 
 // Renumbers the disks in cell order, so that disks near in space are near in memory. Only
-// internal indices change: the caller's view (disks_, in orig_ order) is untouched.
+// internal indices change: the caller's view (disks_, in the caller's order) is untouched.
 namespace {
 // Moves element i of v to new_of_old[i], in place (following the permutation's cycles).
 template <class V>
@@ -222,7 +220,6 @@ void Simulation::resort() {
   std::vector<bool> done;
   permute_in_place(kin_, new_of_old, done);
   permute_in_place(ev_, new_of_old, done);
-  permute_in_place(orig_, new_of_old, done);
   if (!last_collision_.empty()) permute_in_place(last_collision_, new_of_old, done);
   for (Ev& e : ev_)
     if (e.partner >= 0) e.partner = new_of_old[e.partner];
@@ -905,7 +902,7 @@ void Simulation::execute_pair(const Rule& rule, std::int32_t i) {
     if (observer_) {
       const double half = 0.5 * diameter_;
       observer_->on_pair({origin_ + now_, xb + nx * half, yb + ny * half, -gn, im.restitution,
-                          im.activated, lost, impulse, orig_[i], orig_[j]});
+                          im.activated, lost, impulse, ea.orig, eb.orig});
     }
   } else {
     ++profile_.receding;
@@ -1101,7 +1098,7 @@ void Simulation::sync() {
   for (std::size_t k = 0; k < kin_.size(); ++k) {
     const Kin& a = kin_[k];
     const Ev& e = ev_[k];
-    disks_[orig_[k]] = Disk{x_at(a), y_at(a), a.vx, a.vy, now_, e.changed, e.cell};
+    disks_[e.orig] = Disk{x_at(a), y_at(a), a.vx, a.vy, now_, e.changed, e.cell};
   }
   synced_ = mark;
 }
@@ -1193,8 +1190,8 @@ double Simulation::kinetic_energy() const {
 
 std::size_t Simulation::bytes_per_disk() const {
   const std::size_t n = std::max<std::size_t>(1, kin_.size());
-  const std::size_t per = sizeof(Kin) + sizeof(Ev) + sizeof(Disk) + sizeof(std::int32_t) +
-                          queue_.bytes_per_id() + (last_collision_.empty() ? 0 : sizeof(double));
+  const std::size_t per = sizeof(Kin) + sizeof(Ev) + sizeof(Disk) + queue_.bytes_per_id() +
+                          (last_collision_.empty() ? 0 : sizeof(double));
   return per + grid_.bytes() / n + queue_.bucket_bytes() / n;
 }
 

@@ -247,8 +247,8 @@ class Simulation {
   // position extrapolated to engine time 0, so the position at any time t is x0 + vx t and no
   // disk ever needs advancing (the clock is rebased often enough to keep |vx t| small). Ev is
   // the disk's own bookkeeping. Internal order is spatial (sorted by cell, re-sorted now and
-  // then); orig_[k] is the caller's index of internal disk k, and disks_ (the caller's view, in
-  // the caller's order) is refreshed by sync().
+  // then); ev_[k].orig is the caller's index of internal disk k, and disks_ (the caller's view,
+  // in the caller's order) is refreshed by sync().
   struct alignas(32) Kin {
     double x0, y0, vx, vy;
   };
@@ -262,7 +262,11 @@ class Simulation {
     std::uint32_t changed;    // stamp of the last velocity change
     std::int32_t cell;
     std::uint8_t pending;  // the queued event: kind in bits 0-1, face in bits 2-3
+    // The caller's index (in the record's padding: an impact's observers need it, and a
+    // separate array was another cache line per disk of every collision of a large system).
+    std::int32_t orig;
   };
+  static_assert(sizeof(Ev) == 32);
   enum Kind : std::uint8_t { kNone = 0, kPair = 1, kWall = 2, kCross = 3 };
 
   template <class Rule>
@@ -330,7 +334,6 @@ class Simulation {
 
   HugeVector<Kin> kin_;
   HugeVector<Ev> ev_;
-  HugeVector<std::int32_t> orig_;         // internal -> caller's index
   std::vector<Disk> disks_;               // the caller's view, refreshed by sync()
   std::vector<double> last_collision_;    // per disk, for history-dependent rules (TC)
   std::vector<std::int32_t> cand_;        // scan scratch: candidate partners
