@@ -33,10 +33,38 @@ message(STATUS "hardshock Python module: `make python` builds it into ${CMAKE_BI
 
 set(HARDSHOCK_PYDIR ${CMAKE_BINARY_DIR}/python/hardshock)
 file(GLOB HARDSHOCK_PY_BINDINGS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
-pybind11_add_module(hardshock_python MODULE ${HARDSHOCK_PY_BINDINGS})
-set_target_properties(hardshock_python PROPERTIES OUTPUT_NAME _core EXCLUDE_FROM_ALL ON
-                      LIBRARY_OUTPUT_DIRECTORY ${HARDSHOCK_PYDIR})
-target_link_libraries(hardshock_python PRIVATE hardshock_core)
+# The extension is linked in python-link/ (not importable) and then put in place by rename, so
+# that the file a process imports is never written while it is loaded: a process that imports
+# the module while it is rebuilt (a figure script, a notebook) gets the old module or the new
+# one, whole. pybind11's own extras are not used (NO_EXTRAS) because one of them is a POST_BUILD
+# `strip` of the linked file in place: it truncates and rewrites the file (same inode), and the
+# kernel then drops even the private, relocated pages of every process that has it loaded, which
+# dies with SIGSEGV (at exit, in the final garbage collection, when nothing else touches the
+# module). The other extra, LTO, is added back as pybind11 adds it.
+pybind11_add_module(hardshock_python_module MODULE NO_EXTRAS ${HARDSHOCK_PY_BINDINGS})
+if(NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
+  target_link_libraries(hardshock_python_module PRIVATE pybind11::lto)
+endif()
+set_target_properties(hardshock_python_module PROPERTIES OUTPUT_NAME _core EXCLUDE_FROM_ALL ON
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python-link)
+target_link_libraries(hardshock_python_module PRIVATE hardshock_core)
+get_target_property(HARDSHOCK_PY_SUFFIX hardshock_python_module SUFFIX)
+set(HARDSHOCK_PY_MODULE ${HARDSHOCK_PYDIR}/_core${HARDSHOCK_PY_SUFFIX})
+# Stripped (as pybind11 does, but into a new file) except in the build types with debug info.
+string(TOUPPER "${CMAKE_BUILD_TYPE}" HARDSHOCK_PY_BUILD_TYPE)
+if(CMAKE_STRIP AND NOT HARDSHOCK_PY_BUILD_TYPE MATCHES "DEBUG|RELWITHDEBINFO")
+  set(HARDSHOCK_PY_PUT ${CMAKE_STRIP} -o ${HARDSHOCK_PY_MODULE}.tmp
+                       $<TARGET_FILE:hardshock_python_module>)
+else()
+  set(HARDSHOCK_PY_PUT ${CMAKE_COMMAND} -E copy $<TARGET_FILE:hardshock_python_module>
+                       ${HARDSHOCK_PY_MODULE}.tmp)
+endif()
+add_custom_command(OUTPUT ${HARDSHOCK_PY_MODULE}
+                   COMMAND ${CMAKE_COMMAND} -E make_directory ${HARDSHOCK_PYDIR}
+                   COMMAND ${HARDSHOCK_PY_PUT}
+                   COMMAND ${CMAKE_COMMAND} -E rename ${HARDSHOCK_PY_MODULE}.tmp ${HARDSHOCK_PY_MODULE}
+                   DEPENDS hardshock_python_module VERBATIM)
+add_custom_target(hardshock_python DEPENDS ${HARDSHOCK_PY_MODULE})
 
 # The pure-Python files, copied beside the extension whenever they change.
 file(GLOB HARDSHOCK_PY_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/hardshock/*.py
@@ -69,3 +97,9 @@ add_test(NAME python_notebook COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/examples/run_n
                                       ${CMAKE_CURRENT_SOURCE_DIR}/examples/headline.ipynb)
 set_tests_properties(python_notebook PROPERTIES LABELS unit FIXTURES_REQUIRED hardshock_python
                      ENVIRONMENT "${HARDSHOCK_PY_ENV}" TIMEOUT 900)
+# The module linked again while processes import it, every 50 ms: each loads it whole and exits 0.
+add_test(NAME python_module_rebuild
+         COMMAND ${HARDSHOCK_PYTHON_EXE} ${PROJECT_SOURCE_DIR}/tests/python/check_module_rebuild.py
+                 ${CMAKE_BINARY_DIR} ${HARDSHOCK_PY_MODULE} $<TARGET_FILE:hardshock_python_module>)
+set_tests_properties(python_module_rebuild PROPERTIES LABELS unit FIXTURES_REQUIRED hardshock_python
+                     TIMEOUT 1200)

@@ -25,8 +25,12 @@ endforeach()
 # TIMEOUTs here are hang guards, far above the run time on a slow or loaded machine: this one
 # took 48 s of CPU but 6 min of wall time on 2 cores under a load of 12 (a property TIMEOUT also
 # overrides ctest --timeout, so it must cover the ASan build too).
+# The theory figures use the Python module of this build (build/python) when it is built: after
+# the fixture that builds it (python/CMakeLists.txt; none when the module is skipped), so that no
+# script imports it while that test links it again (they found no module, or a stale one).
 add_test(NAME python_figures COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_tests.sh $<TARGET_FILE:hardshock>)
-set_tests_properties(python_figures PROPERTIES LABELS unit TIMEOUT 3600)
+set_tests_properties(python_figures PROPERTIES LABELS unit TIMEOUT 3600
+                     FIXTURES_REQUIRED hardshock_python)
 
 # Two MPI ranks = one process (CI runs it with mpirun --allow-run-as-root --oversubscribe -np 2).
 if(MPI_CXX_FOUND)

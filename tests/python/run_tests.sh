@@ -33,8 +33,9 @@ if ! $PY -c 'import numpy, matplotlib, h5py' 2>/dev/null; then
 fi
 export MPLBACKEND=Agg
 export PYTHONDONTWRITEBYTECODE=1
-# A crash in a native library (a figure script once died with SIGSEGV under ctest -j2, not
-# reproduced) then prints the Python stack of every thread to the script's .err log.
+# A crash in a native library then prints the Python stack of every thread to the script's .err
+# log. (The theory figures died with SIGSEGV at exit under ctest -j2 when the python_module test
+# rebuilt the module beside them and strip rewrote it in place: python/CMakeLists.txt.)
 export PYTHONFAULTHANDLER=1
 export HARDSHOCK_BIN="$HS"
 
