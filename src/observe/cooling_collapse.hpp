@@ -4,8 +4,7 @@
 // of disks can collide infinitely often in finite time (McNamara & Young 1992); event-driven MD
 // then stalls at one instant. The guard watches every disk–disk impact (a CollisionObserver):
 // if one disk takes part in more than `max_burst` collisions within a span shorter than
-// `window_fraction` of the mean free time (the one current when that burst began), it throws
-// InelasticCollapseError.
+// `window_fraction` of the current mean free time, it throws InelasticCollapseError.
 //
 // A normal gas never comes near: a disk collides once per mean free time on average, and even in
 // a dense cluster (g(sigma) ~ 100) 1000 collisions within 1e-6 mean free times would need a local
@@ -15,7 +14,6 @@
 // The engine calls on_pair from inside run_until, after the impact was applied: the Simulation
 // is left mid-event and must not be used again once the guard has thrown (the scenario discards
 // that realization; `hardshock run` exits 3 and writes nothing).
-#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -38,11 +36,10 @@ class CollapseGuard : public CollisionObserver {
   static constexpr std::uint32_t kDefaultMaxBurst = 1000;
   static constexpr double kDefaultWindowFraction = 1e-6;
 
-  /// Times in the messages are impact.time - time_origin (tau1).
-  explicit CollapseGuard(std::uint32_t max_burst = kDefaultMaxBurst,
+  /// n disks; times in the messages are impact.time - time_origin (tau1).
+  explicit CollapseGuard(std::size_t n, std::uint32_t max_burst = kDefaultMaxBurst,
                          double window_fraction = kDefaultWindowFraction, double time_origin = 0.0);
-  /// The current mean free time (tau1); the window is window_fraction times it. Starts at 1. A
-  /// burst keeps the window it began with.
+  /// The current mean free time (tau1); the window is window_fraction times it. Starts at 1.
   void set_mean_free_time(double tau);
   /// Text appended to the message context, e.g. "realization 3".
   void set_label(std::string label) { label_ = std::move(label); }
@@ -51,41 +48,18 @@ class CollapseGuard : public CollisionObserver {
   double window() const { return window_; }
   /// Largest number of collisions one disk had within one window so far.
   std::uint32_t max_burst_seen() const { return max_seen_; }
-  /// Bursts that can still grow (kept in memory): for tests.
-  std::size_t open_bursts() const { return open_; }
 
  private:
-  // A disk's burst: the collisions since `start` (its first), all within `window` of it. A disk
-  // whose burst began more than its window ago starts a new one at its next collision, so only
-  // the bursts begun within the last window are kept, in the order they began: about
-  // 2 N window / tau of them, a handful in any gas. (A record per disk cost a cache miss per
-  // disk and collision at 120,000 disks, 7% of a shock run.) One bit per disk says whether it
-  // has a burst kept; only then is the list searched, from its newest end.
+  void count(std::int32_t disk, const PairImpact& impact);
+
+  // Per disk (the caller's index): when its current burst began and how many collisions it
+  // holds. One record, so a collision reads one line per disk, not two (in a 120,000-disk
+  // shock the two arrays' misses were 4% of the run).
   struct Burst {
     double start;
-    double window;
-    std::int32_t disk;  // kSuperseded once the disk began a newer burst
     std::uint32_t count;
   };
-  static constexpr std::int32_t kSuperseded = -1;
-
-  void count(std::int32_t disk, const PairImpact& impact);
-  void close_bursts(double now);
-  bool kept(std::int32_t disk) const {
-    const auto k = static_cast<std::size_t>(disk);
-    return k / 64 < kept_.size() && (kept_[k / 64] >> (k % 64) & 1u) != 0;
-  }
-  void flip(std::int32_t disk) {
-    const auto k = static_cast<std::size_t>(disk);
-    if (k / 64 >= kept_.size()) grow_bits(k);
-    kept_[k / 64] ^= std::uint64_t{1} << (k % 64);
-  }
-  [[gnu::noinline]] void grow_bits(std::size_t disk);
-
-  std::vector<Burst> bursts_;  // [head_, end): begun within their windows, oldest first
-  std::size_t head_ = 0;
-  std::vector<std::uint64_t> kept_;  // bit per disk: a burst of it is in bursts_, not superseded
-  std::size_t open_ = 0;             // those bits set
+  std::vector<Burst> burst_;
   std::uint32_t max_burst_;
   double fraction_, window_, origin_;
   std::uint32_t max_seen_ = 0;

@@ -72,7 +72,8 @@ class Equilibrium {
 
 void Equilibrium::run(Realization& r, const RealizationContext& ctx) const {
   auto sim = make_simulation(cfg_, ctx.seed);
-  CollapseGuard guard = make_collapse_guard(cfg_, 0.0, "realization " + std::to_string(ctx.index));
+  CollapseGuard guard =
+      make_collapse_guard(cfg_, g_.n, 0.0, "realization " + std::to_string(ctx.index));
   sim->set_observer(&guard);
   const auto start = std::chrono::steady_clock::now();
   // No canonical points here: a stop abandons the realization, which a resume starts over.

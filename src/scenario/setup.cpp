@@ -64,8 +64,9 @@ ObservableSetup observable_setup(const Config& cfg, const SystemGeometry& g, dou
                          .interval = cfg.real("sampling.interval")};
 }
 
-CollapseGuard make_collapse_guard(const Config& cfg, double time_origin, std::string label) {
-  CollapseGuard guard(static_cast<std::uint32_t>(cfg.integer("collapse.collisions")),
+CollapseGuard make_collapse_guard(const Config& cfg, std::size_t n, double time_origin,
+                                  std::string label) {
+  CollapseGuard guard(n, static_cast<std::uint32_t>(cfg.integer("collapse.collisions")),
                       cfg.real("collapse.window"), time_origin);
   guard.set_label(std::move(label));
   return guard;

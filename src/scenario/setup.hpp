@@ -37,7 +37,8 @@ std::unique_ptr<Simulation> make_simulation(const Config& cfg, std::uint64_t see
 
 /// The inelastic collapse guard of a realization (collapse.collisions, collapse.window); times
 /// in its message are relative to `time_origin` (tau1), `label` names the realization.
-CollapseGuard make_collapse_guard(const Config& cfg, double time_origin, std::string label);
+CollapseGuard make_collapse_guard(const Config& cfg, std::size_t n, double time_origin,
+                                  std::string label);
 
 /// What the observables of a measurement phase from engine time t_start to t_start + duration
 /// (tau1) are built from (observe/observable.hpp).

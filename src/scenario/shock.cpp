@@ -304,7 +304,7 @@ void Shock::run_shared(std::span<const Shock* const> members, std::span<Realizat
   auto sim = make_simulation(lead.cfg_, ctx.seed);
   // Times in a collapse message: since the piston started (negative in the thermalization).
   CollapseGuard guard =
-      make_collapse_guard(lead.cfg_, lead.t_th_, "realization " + std::to_string(k));
+      make_collapse_guard(lead.cfg_, lead.g_.n, lead.t_th_, "realization " + std::to_string(k));
   sim->set_observer(&guard);
   // Thermalization (and a piston phase without regrids) has no canonical points: it can only
   // stop, and a resume starts the realization over.

@@ -225,7 +225,7 @@ Boundaries open_box() {
 TEST(CollapseGuard, CatchesTheCollapseOfARow) {
   for (bool squeeze : {true, false}) {
     Simulation sim(row_of_ten(squeeze), 1.0, open_box(), ConstantRestitution{0.3});
-    CollapseGuard guard;
+    CollapseGuard guard(10);
     sim.set_observer(&guard);
     try {
       sim.run_until(20.0);
@@ -248,7 +248,7 @@ TEST(CollapseGuard, CatchesTheCollapseOfARow) {
 TEST(CollapseGuard, QuietAboveThresholdAndForTheTcModel) {
   {
     Simulation sim(row_of_ten(false), 1.0, open_box(), ConstantRestitution{0.5});
-    CollapseGuard guard;
+    CollapseGuard guard(10);
     sim.set_observer(&guard);
     EXPECT_NO_THROW(sim.run_until(20.0));
     EXPECT_LT(sim.counters().collisions, 100u);
@@ -258,7 +258,7 @@ TEST(CollapseGuard, QuietAboveThresholdAndForTheTcModel) {
   for (double tc : {1e-6, 1e-5, 1e-4}) {
     for (bool squeeze : {true, false}) {
       Simulation sim(row_of_ten(squeeze), 1.0, open_box(), TcRestitution{0.3, tc});
-      CollapseGuard guard;
+      CollapseGuard guard(10);
       sim.set_observer(&guard);
       EXPECT_NO_THROW(sim.run_until(20.0)) << "tc = " << tc;
       EXPECT_LT(sim.counters().collisions, 2000u);
