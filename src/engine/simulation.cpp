@@ -723,7 +723,8 @@ std::span<const CellGrid::Image> Simulation::pending_images(const Ev& e) const {
 //                     bookkeeping (the stale test reads it; without it a crossing at N = 10^6
 //                     spent most of its time waiting for that line)
 //   3 neighbourhood   the cells j will scan (for a crossing also the cell entered and j's slot);
-//                     for a pair the partner's position record
+//                     for a pair the partner's position record and the observer's per-disk
+//                     records of the two disks (CollisionObserver::per_disk)
 //   4 candidates      the records of the disks in j's cells
 // Each stage reads only what an earlier stage fetched, so none of them stalls. (Fetching the
 // partner's cells, candidates and queue neighbours as well measured no faster at N = 10^6.)
@@ -746,6 +747,10 @@ void Simulation::prefetch_neighbourhood(std::int32_t j) const {
   } else if (kind == kPair) {
     prefetch(&kin_[e.partner]);
     prefetch(&ev_[e.partner]);  // (again: the next event, peek(1), comes here directly)
+    if (observed_.base != nullptr) {
+      prefetch(observed_.base + static_cast<std::size_t>(e.orig) * observed_.stride);
+      prefetch(observed_.base + static_cast<std::size_t>(ev_[e.partner].orig) * observed_.stride);
+    }
   }
   prefetch_cells(e.cell, pending_images(e));
 }

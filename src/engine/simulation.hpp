@@ -109,6 +109,15 @@ class CollisionObserver {
  public:
   virtual ~CollisionObserver() = default;
   virtual void on_pair(const PairImpact& impact) = 0;
+  /// A table the observer touches at every impact of a disk: the record of caller's disk k at
+  /// base + k * stride. The engine prefetches the two records of a coming impact with the disks'
+  /// own (in a large system they are a cache miss each otherwise). None by default; it must
+  /// stay where it is while the observer is set.
+  struct PerDisk {
+    const unsigned char* base = nullptr;
+    std::size_t stride = 0;
+  };
+  virtual PerDisk per_disk() const { return {}; }
 };
 
 class Simulation;
@@ -159,7 +168,10 @@ class Simulation {
     profile_ = {};
   }
   const EventProfile& profile() const { return profile_; }
-  void set_observer(CollisionObserver* obs) { observer_ = obs; }
+  void set_observer(CollisionObserver* obs) {
+    observer_ = obs;
+    observed_ = obs ? obs->per_disk() : CollisionObserver::PerDisk{};
+  }
 
   /// Rebuilds the neighbour grid: uniform cells for the mean density over the whole box, at
   /// rest; or slabs following the density profile along x (bins of width `bin` lambda1) in the
@@ -360,10 +372,11 @@ class Simulation {
   EngineCounters counters_;
   EventProfile profile_;
   CollisionObserver* observer_ = nullptr;
-  double now_ = 0.0;                // engine clock, relative to origin_
-  double origin_ = 0.0;             // absolute time of engine clock zero
-  std::uint64_t next_resort_ = 0;   // events_total_ at the next spatial re-sort
-  std::uint64_t events_total_ = 0;  // events since construction (not reset with the counters)
+  CollisionObserver::PerDisk observed_;  // observer_'s per-disk table, prefetched for impacts
+  double now_ = 0.0;                     // engine clock, relative to origin_
+  double origin_ = 0.0;                  // absolute time of engine clock zero
+  std::uint64_t next_resort_ = 0;        // events_total_ at the next spatial re-sort
+  std::uint64_t events_total_ = 0;       // events since construction (not reset with the counters)
   // Event stamp: +1 at every event and every predict_all, so within one stamp all velocity
   // changes precede all predictions. Reset at every grid rebuild (with every `changed`), and
   // whenever it reaches kStampRefresh, so it never wraps.

@@ -44,6 +44,9 @@ class CollapseGuard : public CollisionObserver {
   /// Text appended to the message context, e.g. "realization 3".
   void set_label(std::string label) { label_ = std::move(label); }
   void on_pair(const PairImpact& impact) override;
+  PerDisk per_disk() const override {
+    return {reinterpret_cast<const unsigned char*>(burst_.data()), sizeof(Burst)};
+  }
 
   double window() const { return window_; }
   /// Largest number of collisions one disk had within one window so far.

@@ -15,6 +15,12 @@ class ObserverList : public CollisionObserver {
   void on_pair(const PairImpact& impact) override {
     for (CollisionObserver* o : list_) o->on_pair(impact);
   }
+  /// The first member's table (the engine prefetches one).
+  PerDisk per_disk() const override {
+    for (const CollisionObserver* o : list_)
+      if (o->per_disk().base != nullptr) return o->per_disk();
+    return {};
+  }
 
  private:
   std::vector<CollisionObserver*> list_;

@@ -8,6 +8,8 @@
 #include <limits>
 #include <string>
 
+#include "observe/observer_list.hpp"
+
 using namespace hardshock;
 
 namespace {
@@ -82,4 +84,21 @@ TEST(CollapseGuard, ManyDisksCollidingAtOnceAreNotACollapse) {
   CollapseGuard guard(100, 30, 1.0);
   for (int k = 0; k < 1000; ++k) guard.on_pair(impact(1e-4 * k, k % 100, (k + 1) % 100));
   EXPECT_EQ(guard.max_burst_seen(), 20u);
+}
+
+TEST(CollapseGuard, NamesItsPerDiskRecordsForTheEngineToPrefetch) {
+  // The guard touches one record per disk at every impact; it names that table (one record per
+  // disk, by the caller's index), and an observer list passes on the first table of its members.
+  struct Counting : CollisionObserver {
+    int impacts = 0;
+    void on_pair(const PairImpact&) override { ++impacts; }
+  } counting;
+  CollapseGuard guard(100);
+  const CollisionObserver::PerDisk t = guard.per_disk();
+  ASSERT_NE(t.base, nullptr);
+  EXPECT_GE(t.stride, sizeof(double));
+  EXPECT_EQ(counting.per_disk().base, nullptr);
+  const ObserverList list{&counting, &guard};
+  EXPECT_EQ(list.per_disk().base, t.base);
+  EXPECT_EQ(list.per_disk().stride, t.stride);
 }
