@@ -18,7 +18,7 @@ class ObserverList : public CollisionObserver {
   /// The first member's table (the engine prefetches one).
   PerDisk per_disk() const override {
     for (const CollisionObserver* o : list_)
-      if (o->per_disk().base != nullptr) return o->per_disk();
+      if (const PerDisk t = o->per_disk(); t.base != nullptr) return t;
     return {};
   }
 

@@ -105,6 +105,18 @@ double draw_time(std::mt19937_64& rng, double clock, double window, const Refere
   return clock - window * 0.05 * u(rng);  // slightly in the past
 }
 
+// Pops every event, at most `limit` of them (a queue that pops an event twice must not loop
+// forever): (time, id) in pop order.
+std::vector<std::pair<double, std::int32_t>> pop_all(CalendarQueue& q, std::size_t limit) {
+  std::vector<std::pair<double, std::int32_t>> popped;
+  while (q.top() >= 0 && popped.size() < limit) {
+    const std::int32_t id = q.top();
+    popped.push_back({q.time(id), id});
+    q.update(id, kNever);
+  }
+  return popped;
+}
+
 // Every test runs with the queue's own tiers (kAutoSpans: lists throughout for these sizes),
 // with one bucket per span (every event beyond the current bucket waits in the far tier) and
 // with spans of 8 buckets.
@@ -433,11 +445,7 @@ TEST_P(Queue, RemovedIdStaysRemovedAcrossShift) {
   q.shift(0.5);
   EXPECT_EQ(q.size(), 2u) << "shift() resurrected a removed id";
   std::vector<std::int32_t> order;
-  while (q.size() > 0 && order.size() < 8) {
-    const std::int32_t id = q.top();
-    order.push_back(id);
-    q.update(id, kNever);
-  }
+  for (const auto& [t, id] : pop_all(q, 8)) order.push_back(id);
   EXPECT_EQ(order, (std::vector<std::int32_t>{0, 2}));
 }
 
@@ -452,13 +460,9 @@ TEST_P(Queue, AnEventMovedAwayAndBackToTheSameTimePopsOnce) {
   q.update(1, 5.5);
   q.update(2, 6.25);
   q.update(1, 5.5);  // the same time again, with no move in between
-  std::vector<std::pair<double, std::int32_t>> popped;
-  while (q.top() >= 0) {
-    const std::int32_t id = q.top();
-    popped.push_back({q.time(id), id});
-    q.update(id, kNever);
-    ASSERT_LE(popped.size(), 2u) << "id " << id << " popped again at " << popped.back().first;
-  }
+  const std::vector<std::pair<double, std::int32_t>> popped = pop_all(q, 3);
+  ASSERT_LE(popped.size(), 2u) << "id " << popped.back().second << " popped again at "
+                               << popped.back().first;
   const std::vector<std::pair<double, std::int32_t>> want = {{5.5, 1}, {6.25, 2}};
   EXPECT_EQ(popped, want);
   EXPECT_EQ(q.size(), 0u);
