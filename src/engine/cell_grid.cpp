@@ -199,9 +199,9 @@ void CellGrid::finish_build() {
   auto shift_of = [&](const Img& m) {
     const Offset o{m.sx * geom_.lx, m.sy * geom_.ly};
     for (std::size_t q = 0; q < offsets_.size(); ++q)
-      if (offsets_[q].sx == o.sx && offsets_[q].sy == o.sy) return static_cast<std::uint32_t>(q);
+      if (offsets_[q].sx == o.sx && offsets_[q].sy == o.sy) return static_cast<std::uint16_t>(q);
     offsets_.push_back(o);
-    return static_cast<std::uint32_t>(offsets_.size() - 1);
+    return static_cast<std::uint16_t>(offsets_.size() - 1);
   };
   max_images_ = 0;
   std::unordered_map<std::vector<std::int64_t>, std::int32_t, KeyHash> known;
@@ -254,26 +254,67 @@ void CellGrid::finish_build() {
       std::sort(fresh[f].begin(), fresh[f].end());
       fresh[f].erase(std::unique(fresh[f].begin(), fresh[f].end()), fresh[f].end());
     }
-    // The class key: everything relative to the cell.
+    // Anchors: one for each other slab (up to kMaxAnchors, nearest first) whose rows do not
+    // line up with the cell's and that holds some of its images, at the column of that slab
+    // nearest to the cell. An image there counts from that anchor; any other image from the
+    // cell. The columns an image list reaches are the same for every row of a column, so the
+    // anchors are too, and rows of a column share classes.
+    const std::int32_t gcol = cell_[cell].col;
+    std::int32_t anchor[kMaxAnchors + 1], anchor_slab[kMaxAnchors + 1];
+    anchor[0] = cell;
+    anchor_slab[0] = columns_[gcol].slab;
+    {
+      std::int32_t near[kMaxAnchors + 1];  // per anchor: |column offset| (then the offset)
+      auto consider = [&](const Img& m) {
+        const std::int32_t h = cell_[m.cell].col, slab = columns_[h].slab;
+        if (columns_[h].ny == columns_[gcol].ny) return;  // rows line up: fixed id offsets
+        const std::int32_t dcol = h - gcol, dist = std::abs(dcol);
+        for (int a = 1; a <= k.anchors; ++a)
+          if (anchor_slab[a] == slab) {
+            if (dist < near[a] || (dist == near[a] && dcol < k.anchor_column[a - 1])) {
+              near[a] = dist;
+              k.anchor_column[a - 1] = dcol;
+            }
+            return;
+          }
+        if (k.anchors == kMaxAnchors) return;
+        ++k.anchors;
+        anchor_slab[k.anchors] = slab;
+        near[k.anchors] = dist;
+        k.anchor_column[k.anchors - 1] = dcol;
+      };
+      for (std::int32_t m = img_off[cell]; m < img_off[cell + 1]; ++m) consider(imgs[m]);
+      for (int f = 0; f < 4; ++f)
+        for (const Img& m : fresh[f]) consider(m);
+      for (int a = 1; a <= k.anchors; ++a) anchor[a] = anchor_of(cell, k.anchor_column[a - 1]);
+    }
+    auto anchored = [&](const Img& m) -> std::uint16_t {
+      const std::int32_t slab = columns_[cell_[m.cell].col].slab;
+      for (int a = 1; a <= k.anchors; ++a)
+        if (anchor_slab[a] == slab) return static_cast<std::uint16_t>(a);
+      return 0;
+    };
+    auto rel = [&](const Img& m) { return m.cell - anchor[anchored(m)]; };
+    // The class key: everything relative to the cell (and its anchors).
     key.clear();
     key.push_back(img_off[cell + 1] - img_off[cell]);
-    for (std::int32_t m = img_off[cell]; m < img_off[cell + 1]; ++m) {
-      key.push_back(imgs[m].cell - cell);
-      key.push_back(imgs[m].sx * 3 + imgs[m].sy);
-    }
+    auto push_key = [&](const Img& m) {
+      key.push_back(rel(m));
+      key.push_back((m.sx * 3 + m.sy) * (kMaxAnchors + 1) + anchored(m));
+    };
+    for (std::int32_t m = img_off[cell]; m < img_off[cell + 1]; ++m) push_key(imgs[m]);
     for (int f = 0; f < 4; ++f) {
       key.push_back(static_cast<std::int64_t>(fresh[f].size()));
-      for (const Img& m : fresh[f]) {
-        key.push_back(m.cell - cell);
-        key.push_back(m.sx * 3 + m.sy);
-      }
+      for (const Img& m : fresh[f]) push_key(m);
       key.push_back(k.step[f]);
     }
     key.push_back(k.outer | (k.wrap << 4));
     key.push_back(k.general | (k.blocked << 4));
+    key.push_back(k.anchors);
+    for (int a = 0; a < k.anchors; ++a) key.push_back(k.anchor_column[a]);
     auto [it, added] = known.try_emplace(key, static_cast<std::int32_t>(classes_.size()));
     if (added) {
-      auto push = [&](const Img& m) { images_.push_back({m.cell - cell, shift_of(m)}); };
+      auto push = [&](const Img& m) { images_.push_back({rel(m), shift_of(m), anchored(m)}); };
       k.img_begin = static_cast<std::uint32_t>(images_.size());
       for (std::int32_t m = img_off[cell]; m < img_off[cell + 1]; ++m) push(imgs[m]);
       k.img_end = static_cast<std::uint32_t>(images_.size());
@@ -313,8 +354,9 @@ void CellGrid::build_id_views() const {
   std::vector<std::int32_t> ids;
   for (std::int32_t c = 0; c < nc; ++c) {
     const CellClass& k = cell_class(c);
+    const Origins o = origins(c, k);
     ids.clear();
-    for (const Image& m : images(k)) ids.push_back(c + m.delta);
+    for (const Image& m : images(k)) ids.push_back(image_cell(o, m));
     std::sort(ids.begin(), ids.end());
     ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
     nbr_.insert(nbr_.end(), ids.begin(), ids.end());
@@ -326,8 +368,10 @@ void CellGrid::build_id_views() const {
                                                    nbr_.data() + nbr_offset_[c + 1]);
     for (int f = 0; f < 4; ++f) {
       ids.clear();
+      const Origins o = origins(c, k);
       for (const Image& m : fresh_images(k, f))
-        if (!std::binary_search(old.begin(), old.end(), c + m.delta)) ids.push_back(c + m.delta);
+        if (!std::binary_search(old.begin(), old.end(), image_cell(o, m)))
+          ids.push_back(image_cell(o, m));
       std::sort(ids.begin(), ids.end());
       ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
       fresh_.insert(fresh_.end(), ids.begin(), ids.end());

@@ -14,6 +14,12 @@
 // slots. The engine scans `images(c)`: (relative cell, periodic image) entries, so no minimum
 // image is needed per pair. The id-based views (`neighbours`, `new_neighbours`) are built on
 // demand for tests and tools.
+// Slab interfaces: where two slabs' rows do not line up, a cell's neighbours across the
+// interface are not at fixed id offsets from it, row by row. Those images count from the cell's
+// anchor in that slab instead (`origins`): the cell of the slab's nearest column at the height
+// where the cell begins. Relative to it the pattern repeats in a few variants, so an interface
+// costs a few dozen classes, not one per cell. (Without anchors a 120,000-disk shock had 16,000
+// classes and 3 MB of images, and every scan at an interface read its own; now ~300 and 60 KB.)
 // Lengths in lambda1.
 #include <algorithm>
 #include <cstdint>
@@ -81,16 +87,19 @@ class CellGrid {
   struct Offset {
     double sx, sy;
   };
-  /// One neighbour of a cell: the cell at id c + delta, seen through the periodic image that
-  /// puts it next to c, whose shift is offset(image). Eight bytes, not the 24 the two shifts
-  /// would take inline: a grid of slabs holds a class (and its ~20 images) for every cell on
-  /// a slab interface, whose rows do not line up (16,000 classes in a 120,000-disk shock), and
-  /// those images are what a scan there reads.
+  /// One neighbour of a cell: the cell at id c + delta (anchor + delta if anchored), seen
+  /// through the periodic image that puts it next to c, whose shift is offset(image). Eight
+  /// bytes, not the 24 the two shifts would take inline: a scan reads ~20 of them.
   struct Image {
-    std::int32_t delta;
-    std::uint32_t shift;  ///< index into the grid's offsets (0: no shift)
+    std::int32_t delta;      ///< cell id offset from the cell (or from its anchor, if anchored)
+    std::uint16_t shift;     ///< index into the grid's offsets (0: no shift)
+    std::uint16_t anchored;  ///< a > 0: in anchor a's slab, counted from that anchor
   };
+  static_assert(sizeof(Image) == 8);
   const Offset& offset(const Image& im) const { return offsets_[im.shift]; }
+  /// The most slabs a cell's images are anchored in (a cell next to slabs one column wide sees
+  /// up to four other slabs).
+  static constexpr int kMaxAnchors = 4;
   struct CellClass {
     std::uint32_t img_begin, img_end;  ///< images_: every neighbour image (c itself included)
     std::uint32_t fresh_begin[4], fresh_end[4];  ///< images_ new after leaving through a face
@@ -100,7 +109,35 @@ class CellGrid {
     std::uint8_t general;  ///< bit f: the cell across face f depends on where (slab interface)
     std::uint8_t blocked;  ///< bit f: face f is an outer face of a non-periodic axis
     std::uint8_t shifted;  ///< bit 0: some image has a periodic shift; bit 1 + f: some fresh one
+    std::uint8_t anchors;  ///< how many anchors the cell has (Origins)
+    /// Per anchor: its global column minus the cell's own.
+    std::int32_t anchor_column[kMaxAnchors];
   };
+  /// Where the images of a cell count from: the cell, then its anchors (the cell itself in the
+  /// unused places), indexed by Image::anchored.
+  struct Origins {
+    std::int32_t from[kMaxAnchors + 1];
+    int anchors;  ///< 0: every image counts from the cell (most cells: the fast path)
+  };
+  Origins origins(std::int32_t c, const CellClass& k) const {
+    Origins o{{c, c, c, c, c}, k.anchors};
+    for (int a = 0; a < k.anchors; ++a) o.from[1 + a] = anchor_of(c, k.anchor_column[a]);
+    return o;
+  }
+  Origins origins(std::int32_t c) const { return origins(c, cell_class(c)); }
+  /// The cell an image of a cell with these origins names.
+  static std::int32_t image_cell(const Origins& o, const Image& im) {
+    return o.from[im.anchored] + im.delta;
+  }
+  /// Calls f(cell) for the cell of each image, in order.
+  template <class F>
+  static void for_each_image_cell(const Origins& o, std::span<const Image> images, F&& f) {
+    if (o.anchors == 0) {
+      for (const Image& im : images) f(o.from[0] + im.delta);
+    } else {
+      for (const Image& im : images) f(image_cell(o, im));
+    }
+  }
   const CellClass& cell_class(std::int32_t c) const { return classes_[cell_[c].cls]; }
   std::span<const Image> images(const CellClass& k) const {
     return {images_.data() + k.img_begin, images_.data() + k.img_end};
@@ -233,6 +270,15 @@ class CellGrid {
     std::int32_t ny;
     std::int32_t slab, local;  ///< slab and column within it
   };
+  // The anchor of cell c in the column `dcol` columns away: that column's cell holding the
+  // height where c begins.
+  std::int32_t anchor_of(std::int32_t c, std::int32_t dcol) const {
+    const std::int32_t g = cell_[c].col;
+    const Column& own = columns_[g];
+    const Column& other = columns_[g + dcol];
+    const auto row = static_cast<std::int32_t>((c - own.first) * own.hy / other.hy);
+    return other.first + std::min(row, other.ny - 1);
+  }
   void finish_build();
   void grow(std::size_t needed);
   std::int32_t slab_of_x(double x) const;

@@ -285,12 +285,13 @@ void Simulation::set_wall_reach() {
   if (grid_u_ == 0.0 && std::abs(right - box_.lx) <= tol) open_walls_ &= ~2u;
 }
 
-// Scans the given neighbour images of base_cell for the earliest collision of disk i (at now_),
+// Scans the given neighbour images of a cell (counted from its origins) for the earliest
+// collision of disk i (at now_),
 // improving its cached pair. Branch-free: the candidates are gathered first (whole slot blocks
 // are copied and the write position advanced by the count, so no per-cell branch), then every
 // candidate's collision time is computed and masked, so the outcome of one pair test never
 // stalls the pipeline and the loads of all candidates can be in flight at once.
-void Simulation::scan(std::int32_t i, std::int32_t base_cell,
+void Simulation::scan(std::int32_t i, const CellGrid::Origins& base,
                       std::span<const CellGrid::Image> images, bool shifted) {
   const int lc = grid_.log_capacity();
   // (A crowded cell adds its spilled members, once per image: in a small periodic box one cell
@@ -303,36 +304,31 @@ void Simulation::scan(std::int32_t i, std::int32_t base_cell,
   // Only kernels that apply periodic shifts read the image tags (the vector ones without shifts
   // do not).
   const bool tags = shifted || kernel_ == PairKernel::kBaseline;
-  std::size_t n;
-  switch (lc * 2 + (tags ? 1 : 0)) {
-    case 2:
-      n = gather<2, false>(base_cell, images);
-      break;
-    case 3:
-      n = gather<2, true>(base_cell, images);
-      break;
-    case 4:
-      n = gather<4, false>(base_cell, images);
-      break;
-    case 5:
-      n = gather<4, true>(base_cell, images);
-      break;
-    case 6:
-      n = gather<8, false>(base_cell, images);
-      break;
-    case 7:
-      n = gather<8, true>(base_cell, images);
-      break;
-    case 8:
-      n = gather<16, false>(base_cell, images);
-      break;
-    case 9:
-      n = gather<16, true>(base_cell, images);
-      break;
-    default:
-      n = gather_any(base_cell, images);
-      break;
-  }
+  // (Cells with anchors, next to slab interfaces, count some images from those.)
+  auto gather_from = [&]<bool kAnchored>() -> std::size_t {
+    switch (lc * 2 + (tags ? 1 : 0)) {
+      case 2:
+        return gather<2, false, kAnchored>(base, images);
+      case 3:
+        return gather<2, true, kAnchored>(base, images);
+      case 4:
+        return gather<4, false, kAnchored>(base, images);
+      case 5:
+        return gather<4, true, kAnchored>(base, images);
+      case 6:
+        return gather<8, false, kAnchored>(base, images);
+      case 7:
+        return gather<8, true, kAnchored>(base, images);
+      case 8:
+        return gather<16, false, kAnchored>(base, images);
+      case 9:
+        return gather<16, true, kAnchored>(base, images);
+      default:
+        return gather_any(base, images);
+    }
+  };
+  const std::size_t n = base.anchors != 0 ? gather_from.template operator()<true>()
+                                          : gather_from.template operator()<false>();
   // Pad to a whole number of vector lanes with the disk itself. The disk never hits itself
   // (nor any image of itself): zero relative velocity makes b = r.g exactly 0, and only b < 0
   // approaches, so no lane needs a self mask.
@@ -364,8 +360,9 @@ void Simulation::scan(std::int32_t i, std::int32_t base_cell,
   }
 }
 
-template <std::size_t K, bool kTags>
-std::size_t Simulation::gather(std::int32_t base_cell, std::span<const CellGrid::Image> images) {
+template <std::size_t K, bool kTags, bool kAnchored>
+std::size_t Simulation::gather(const CellGrid::Origins& base,
+                               std::span<const CellGrid::Image> images) {
   std::int32_t* const cand = cand_.data();
   std::uint16_t* const cimg = cand_img_.data();
   const std::int32_t* const slots = grid_.slot_data();
@@ -375,7 +372,8 @@ std::size_t Simulation::gather(std::int32_t base_cell, std::span<const CellGrid:
   constexpr std::size_t kCopy = K < 8 ? K : 8;
   std::size_t n = 0;
   for (std::size_t m = 0; m < images.size(); ++m) {
-    const std::int32_t c = base_cell + images[m].delta;
+    const std::int32_t c =
+        kAnchored ? CellGrid::image_cell(base, images[m]) : base.from[0] + images[m].delta;
     const std::int32_t* blk = slots + static_cast<std::size_t>(c) * K;
     const std::size_t cnt = count[c];
     std::memcpy(cand + n, blk, kCopy * sizeof(std::int32_t));
@@ -397,15 +395,17 @@ std::size_t Simulation::gather(std::int32_t base_cell, std::span<const CellGrid:
   return n;
 }
 
-std::size_t Simulation::gather_any(std::int32_t base_cell,
+std::size_t Simulation::gather_any(const CellGrid::Origins& base,
                                    std::span<const CellGrid::Image> images) {
   std::size_t n = 0;
-  for (std::size_t m = 0; m < images.size(); ++m) {
-    grid_.for_each_member(base_cell + images[m].delta, [&](std::int32_t j) {
+  std::uint16_t tag = 0;
+  CellGrid::for_each_image_cell(base, images, [&](std::int32_t c) {
+    grid_.for_each_member(c, [&](std::int32_t j) {
       cand_[n] = j;
-      cand_img_[n++] = static_cast<std::uint16_t>(m);
+      cand_img_[n++] = tag;
     });
-  }
+    ++tag;
+  });
   return n;
 }
 
@@ -691,22 +691,22 @@ void Simulation::prefetch_cell(std::int32_t c) const {
   prefetch(grid_.slot_data() + (static_cast<std::size_t>(c) << grid_.log_capacity()));
 }
 
-void Simulation::prefetch_cells(std::int32_t cell, std::span<const CellGrid::Image> images) const {
-  for (const CellGrid::Image& im : images) prefetch_cell(cell + im.delta);
+void Simulation::prefetch_cells(const CellGrid::Origins& base,
+                                std::span<const CellGrid::Image> images) const {
+  CellGrid::for_each_image_cell(base, images, [this](std::int32_t c) { prefetch_cell(c); });
 }
 
 // The records of the members of those cells (their slot blocks must be in cache already).
-void Simulation::prefetch_members(std::int32_t cell,
+void Simulation::prefetch_members(const CellGrid::Origins& base,
                                   std::span<const CellGrid::Image> images) const {
   const std::int32_t* const slots = grid_.slot_data();
   const std::uint16_t* const count = grid_.count_data();
   const int lc = grid_.log_capacity();
-  for (const CellGrid::Image& im : images) {
-    const std::int32_t c = cell + im.delta;
+  CellGrid::for_each_image_cell(base, images, [&](std::int32_t c) {
     const std::int32_t* blk = slots + (static_cast<std::size_t>(c) << lc);
     const std::size_t n = std::min<std::size_t>(count[c], std::size_t{1} << lc);
     for (std::size_t q = 0; q < n; ++q) prefetch(&kin_[blk[q]]);
-  }
+  });
 }
 
 // The images the pending event of a disk (its record e) will scan: the fresh ones of a crossing
@@ -752,12 +752,12 @@ void Simulation::prefetch_neighbourhood(std::int32_t j) const {
       prefetch(observed_.base + static_cast<std::size_t>(ev_[e.partner].orig) * observed_.stride);
     }
   }
-  prefetch_cells(e.cell, pending_images(e));
+  prefetch_cells(grid_.origins(e.cell), pending_images(e));
 }
 
 void Simulation::prefetch_candidates(std::int32_t j) const {
   const Ev& e = ev_[j];
-  prefetch_members(e.cell, pending_images(e));
+  prefetch_members(grid_.origins(e.cell), pending_images(e));
 }
 
 void Simulation::predict(std::int32_t i) {
@@ -768,7 +768,7 @@ void Simulation::predict(std::int32_t i) {
   const std::int32_t cell = e.cell;
   const CellGrid::CellClass& k = grid_.cell_class(cell);
   ++profile_.full_scans;
-  scan(i, cell, grid_.images(k), k.shifted & 1u);
+  scan(i, grid_.origins(cell, k), grid_.images(k), k.shifted & 1u);
   schedule(i);
 }
 
@@ -971,7 +971,7 @@ void Simulation::execute_crossing(std::int32_t i, int face) {
   // Only the images that were not neighbours before can hold new partners.
   const CellGrid::CellClass& k = grid_.cell_class(old_cell);
   ++profile_.fresh_scans;
-  scan(i, old_cell, grid_.fresh_images(k, face), (k.shifted >> (1 + face)) & 1u);
+  scan(i, grid_.origins(old_cell, k), grid_.fresh_images(k, face), (k.shifted >> (1 + face)) & 1u);
   schedule(i);
 }
 
@@ -1175,8 +1175,9 @@ std::size_t Simulation::audit(double tolerance) {
     grid_.bounds(cell, x0, x1, y0, y1);
     if (gx < x0 - slack || gx > x1 + slack || y < y0 - slack || y > y1 + slack) ++problems;
     if (grid_.cell_of(i) != cell) ++problems;
+    const CellGrid::Origins o = grid_.origins(cell);
     for (const CellGrid::Image& im : grid_.images(grid_.cell_class(cell))) {
-      for (const std::int32_t j : grid_.members(cell + im.delta)) {
+      for (const std::int32_t j : grid_.members(CellGrid::image_cell(o, im))) {
         if (j <= i) continue;
         const CellGrid::Offset& o = grid_.offset(im);
         const double dx = x - o.sx - x_at(kin_[j]), dy = y - o.sy - y_at(kin_[j]);

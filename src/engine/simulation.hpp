@@ -320,11 +320,11 @@ class Simulation {
   // bit 0 the piston (-x) unless its face is the grid's left edge, bit 1 the far wall (+x)
   // unless it is the grid's right edge. Set with the grid frame (set_wall_reach).
   void set_wall_reach();
-  void scan(std::int32_t i, std::int32_t base_cell, std::span<const CellGrid::Image> images,
+  void scan(std::int32_t i, const CellGrid::Origins& base, std::span<const CellGrid::Image> images,
             bool shifted);
-  template <std::size_t K, bool kTags>
-  std::size_t gather(std::int32_t base_cell, std::span<const CellGrid::Image> images);
-  std::size_t gather_any(std::int32_t base_cell, std::span<const CellGrid::Image> images);
+  template <std::size_t K, bool kTags, bool kAnchored>
+  std::size_t gather(const CellGrid::Origins& base, std::span<const CellGrid::Image> images);
+  std::size_t gather_any(const CellGrid::Origins& base, std::span<const CellGrid::Image> images);
   std::size_t earliest(std::int32_t i, std::size_t n, const CellGrid::Offset* img,
                        double& best) const;
   std::size_t earliest_avx2(std::int32_t i, std::size_t n, const CellGrid::Offset* img,
@@ -332,8 +332,9 @@ class Simulation {
   std::size_t earliest_avx512(std::int32_t i, std::size_t n, double& best) const;
   std::span<const CellGrid::Image> pending_images(const Ev& e) const;
   void prefetch_cell(std::int32_t c) const;
-  void prefetch_cells(std::int32_t cell, std::span<const CellGrid::Image> images) const;
-  void prefetch_members(std::int32_t cell, std::span<const CellGrid::Image> images) const;
+  void prefetch_cells(const CellGrid::Origins& base, std::span<const CellGrid::Image> images) const;
+  void prefetch_members(const CellGrid::Origins& base,
+                        std::span<const CellGrid::Image> images) const;
   void prefetch_cell_record(std::int32_t j) const;
   void prefetch_neighbourhood(std::int32_t j) const;
   void prefetch_candidates(std::int32_t j) const;

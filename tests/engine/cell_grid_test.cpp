@@ -31,7 +31,23 @@ struct Case {
   bool slabs;              // density-adapted layout from choose_layout
   std::size_t bins = 64;   // density bins for choose_layout
   bool streaming = false;  // the dilute gas streams through the grid: stretched cells there
+  bool narrow = false;     // given slabs, some one or two columns wide (narrow_slabs)
 };
+
+// Slabs one and two columns wide between wider ones, every neighbour's rows different: a cell
+// here has images in up to four other slabs (the most anchors a cell can have).
+void narrow_slabs(const GridGeometry& g, std::vector<double>& edges, std::vector<double>& sizes) {
+  const double d = g.diameter;
+  edges = {0.0};
+  sizes.clear();
+  const double widths[] = {6 * d, 2.4 * d, 1.3 * d, 1.5 * d, 1.1 * d, 5 * d, 2.2 * d};
+  const double cells[] = {1.0 * d, 1.2 * d, 1.3 * d, 1.5 * d, 1.1 * d, 1.7 * d, 1.05 * d};
+  for (int k = 0; k < 7; ++k) {
+    edges.push_back(edges.back() + widths[k]);
+    sizes.push_back(cells[k]);
+  }
+  edges.back() = g.lx;
+}
 
 std::string describe(const Case& c) {
   return c.name + (c.g.periodic_x ? " px" : " wx") + (c.g.periodic_y ? " py" : " wy");
@@ -64,6 +80,12 @@ std::vector<double> stream_profile(std::size_t bins) {
 }
 
 void build(CellGrid& grid, const Case& c) {
+  if (c.narrow) {
+    std::vector<double> edges, sizes;
+    narrow_slabs(c.g, edges, sizes);
+    grid.build_slabs(c.g, edges, sizes);
+    return;
+  }
   if (!c.slabs) {
     grid.build_uniform(c.g, 1.7 * c.g.diameter);
     return;
@@ -95,6 +117,7 @@ std::vector<Case> cases() {
       out.push_back({"slabs", {30.0, 2.0, px == 1, py == 1, 0.05}, true});
       out.push_back({"slabs-coarse", {8.0, 1.3, px == 1, py == 1, 0.09}, true, 8});
       out.push_back({"slabs-streaming", {30.0, 2.0, px == 1, py == 1, 0.05}, true, 64, true});
+      out.push_back({"slabs-narrow", {2.0, 1.7, px == 1, py == 1, 0.1}, true, 0, false, true});
     }
   return out;
 }
@@ -477,9 +500,11 @@ TEST(CellGrid, ImagesCarryTheRightPeriodicShift) {
       const std::int32_t a = grid.locate(x, y), b = grid.locate(x2, y2);
       ++tested;
       bool found = false;
+      const CellGrid::Origins from = grid.origins(a);
       for (const auto& im : grid.images(grid.cell_class(a))) {
         const auto& o = grid.offset(im);
-        if (a + im.delta == b && std::hypot(x - (x2 + o.sx), y - (y2 + o.sy)) < d) found = true;
+        if (CellGrid::image_cell(from, im) == b && std::hypot(x - (x2 + o.sx), y - (y2 + o.sy)) < d)
+          found = true;
       }
       ASSERT_TRUE(found) << "points (" << x << ", " << y << ") in cell " << a << " and (" << x2
                          << ", " << y2 << ") in cell " << b << ", " << rr << " apart: no image of "
@@ -510,21 +535,22 @@ TEST(CellGrid, FreshImagesCoverTheNewCellsImages) {
           if (t == CellGrid::kNone) continue;
           const double wx = wrapped && f < 2 ? (f == 1 ? c.g.lx : -c.g.lx) : 0.0;
           const double wy = wrapped && f >= 2 ? (f == 3 ? c.g.ly : -c.g.ly) : 0.0;
+          const CellGrid::Origins from_t = grid.origins(t), from = grid.origins(cell);
           for (const auto& im_need : grid.images(grid.cell_class(t))) {
-            const std::int32_t target = t + im_need.delta;
+            const std::int32_t target = CellGrid::image_cell(from_t, im_need);
             const auto& need = grid.offset(im_need);
             bool ok = false;
             for (const auto& im_old : grid.images(k)) {
               const auto& old = grid.offset(im_old);
-              ok = ok || (cell + im_old.delta == target &&
+              ok = ok || (CellGrid::image_cell(from, im_old) == target &&
                           std::abs(old.sx - wx - need.sx) < 1e-9 * c.g.lx &&
                           std::abs(old.sy - wy - need.sy) < 1e-9 * c.g.ly);
             }
             for (const auto& im_fr : grid.fresh_images(k, f)) {
               const auto& fr = grid.offset(im_fr);
-              ok = ok ||
-                   (cell + im_fr.delta == target && std::abs(fr.sx - need.sx) < 1e-9 * c.g.lx &&
-                    std::abs(fr.sy - need.sy) < 1e-9 * c.g.ly);
+              ok = ok || (CellGrid::image_cell(from, im_fr) == target &&
+                          std::abs(fr.sx - need.sx) < 1e-9 * c.g.lx &&
+                          std::abs(fr.sy - need.sy) < 1e-9 * c.g.ly);
             }
             ASSERT_TRUE(ok) << "cell " << cell << " face " << f << " -> " << t << ": image (cell "
                             << target << ", " << need.sx << ", " << need.sy
@@ -612,4 +638,46 @@ TEST(CellGrid, OneCrowdedCellDoesNotGrowTheBlocks) {
   for (std::int32_t i = 0; i < extra; ++i) grid.erase(i, 3);
   EXPECT_EQ(grid.spilled(), 0u);
   EXPECT_EQ(grid.member_count(3), 0u);
+}
+
+// Where slabs' rows do not line up, the images across the interface count from a per-cell
+// anchor, so the rows of an interface column share a few classes: the class count (what a scan
+// there reads: the class and its images) must not grow with the number of rows. Before
+// anchors, every interface cell had a class of its own: 16,000 in a 120,000-disk shock.
+TEST(CellGrid, SlabInterfacesShareClassesHoweverManyRows) {
+  for (int px = 0; px < 2; ++px)
+    for (int py = 0; py < 2; ++py) {
+      std::size_t classes[2], cells[2], interface_cells[2];
+      for (int tall = 0; tall < 2; ++tall) {
+        const Case c{"slabs", {30.0, tall ? 8.0 : 2.0, px == 1, py == 1, 0.05}, true};
+        SCOPED_TRACE(describe(c) + (tall ? " tall" : ""));
+        CellGrid grid;
+        build(grid, c);
+        classes[tall] = grid.num_classes();
+        cells[tall] = static_cast<std::size_t>(grid.num_cells());
+        interface_cells[tall] = 0;
+        for (std::int32_t cell = 0; cell < grid.num_cells(); ++cell)
+          interface_cells[tall] += grid.cell_class(cell).anchors > 0 ? 1 : 0;
+      }
+      SCOPED_TRACE(describe({"slabs", {30.0, 2.0, px == 1, py == 1, 0.05}, true}));
+      ASSERT_GT(cells[1], 3 * cells[0]) << "the tall box must have ~4x the cells";
+      ASSERT_GT(interface_cells[1], 3 * interface_cells[0]) << "and ~4x the interface cells";
+      EXPECT_LE(classes[1], classes[0] + classes[0] / 4)
+          << classes[0] << " classes for " << cells[0] << " cells (" << interface_cells[0]
+          << " at interfaces), " << classes[1] << " for " << cells[1] << " cells ("
+          << interface_cells[1] << " at interfaces)";
+    }
+}
+
+// The narrow layout is there to give cells several anchors: check that it does.
+TEST(CellGrid, NarrowSlabsGiveCellsUpToFourAnchors) {
+  const GridGeometry g{2.0, 1.7, false, false, 0.1};
+  std::vector<double> edges, sizes;
+  narrow_slabs(g, edges, sizes);
+  CellGrid grid;
+  grid.build_slabs(g, edges, sizes);
+  int most = 0;
+  for (std::int32_t cell = 0; cell < grid.num_cells(); ++cell)
+    most = std::max<int>(most, grid.cell_class(cell).anchors);
+  EXPECT_EQ(most, CellGrid::kMaxAnchors);
 }
