@@ -194,6 +194,7 @@ void CellGrid::finish_build() {
 
   // Per cell: images, per-face fresh images, steps; identical patterns share one class.
   classes_.clear();
+  anchor_columns_.clear();
   images_.clear();
   offsets_.assign(1, Offset{0.0, 0.0});
   auto shift_of = [&](const Img& m) {
@@ -214,6 +215,7 @@ void CellGrid::finish_build() {
       continue;
     }
     CellClass k{};
+    AnchorColumns anchor_column{};
     const Rect r = rect(cell);
     for (int f = 0; f < 4; ++f) {
       if (outer_face(cell, f)) {
@@ -271,9 +273,9 @@ void CellGrid::finish_build() {
         const std::int32_t dcol = h - gcol, dist = std::abs(dcol);
         for (int a = 1; a <= k.anchors; ++a)
           if (anchor_slab[a] == slab) {
-            if (dist < near[a] || (dist == near[a] && dcol < k.anchor_column[a - 1])) {
+            if (dist < near[a] || (dist == near[a] && dcol < anchor_column.dcol[a - 1])) {
               near[a] = dist;
-              k.anchor_column[a - 1] = dcol;
+              anchor_column.dcol[a - 1] = dcol;
             }
             return;
           }
@@ -281,12 +283,12 @@ void CellGrid::finish_build() {
         ++k.anchors;
         anchor_slab[k.anchors] = slab;
         near[k.anchors] = dist;
-        k.anchor_column[k.anchors - 1] = dcol;
+        anchor_column.dcol[k.anchors - 1] = dcol;
       };
       for (std::int32_t m = img_off[cell]; m < img_off[cell + 1]; ++m) consider(imgs[m]);
       for (int f = 0; f < 4; ++f)
         for (const Img& m : fresh[f]) consider(m);
-      for (int a = 1; a <= k.anchors; ++a) anchor[a] = anchor_of(cell, k.anchor_column[a - 1]);
+      for (int a = 1; a <= k.anchors; ++a) anchor[a] = anchor_of(cell, anchor_column.dcol[a - 1]);
     }
     auto anchored = [&](const Img& m) -> std::uint16_t {
       const std::int32_t slab = columns_[cell_[m.cell].col].slab;
@@ -311,7 +313,7 @@ void CellGrid::finish_build() {
     key.push_back(k.outer | (k.wrap << 4));
     key.push_back(k.general | (k.blocked << 4));
     key.push_back(k.anchors);
-    for (int a = 0; a < k.anchors; ++a) key.push_back(k.anchor_column[a]);
+    for (int a = 0; a < k.anchors; ++a) key.push_back(anchor_column.dcol[a]);
     auto [it, added] = known.try_emplace(key, static_cast<std::int32_t>(classes_.size()));
     if (added) {
       auto push = [&](const Img& m) { images_.push_back({rel(m), shift_of(m), anchored(m)}); };
@@ -329,6 +331,7 @@ void CellGrid::finish_build() {
         k.fresh_end[f] = static_cast<std::uint32_t>(images_.size());
       }
       classes_.push_back(k);
+      anchor_columns_.push_back(anchor_column);
       max_images_ = std::max<std::size_t>(max_images_, k.img_end - k.img_begin);
       for (int f = 0; f < 4; ++f)
         max_images_ = std::max<std::size_t>(max_images_, k.fresh_end[f] - k.fresh_begin[f]);
@@ -690,7 +693,8 @@ void CellGrid::choose_layout(const GridGeometry& g, std::span<const std::int64_t
 
 std::size_t CellGrid::bytes() const {
   return sizeof(Slab) * slabs_.size() + sizeof(Column) * columns_.size() +
-         sizeof(CellInfo) * cell_.size() + sizeof(CellClass) * classes_.size() +
+         sizeof(CellInfo) * cell_.size() +
+         (sizeof(CellClass) + sizeof(AnchorColumns)) * classes_.size() +
          sizeof(Image) * images_.size() + sizeof(Offset) * offsets_.size() +
          sizeof(std::int32_t) * (slots_.size() + slot_of_.size()) +
          sizeof(std::uint16_t) * count_.size() + sizeof(Spilled) * spill_.capacity() +

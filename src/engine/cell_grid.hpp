@@ -109,19 +109,20 @@ class CellGrid {
     std::uint8_t general;  ///< bit f: the cell across face f depends on where (slab interface)
     std::uint8_t blocked;  ///< bit f: face f is an outer face of a non-periodic axis
     std::uint8_t shifted;  ///< bit 0: some image has a periodic shift; bit 1 + f: some fresh one
-    std::uint8_t anchors;  ///< how many anchors the cell has (Origins)
-    /// Per anchor: its global column minus the cell's own.
-    std::int32_t anchor_column[kMaxAnchors];
+    std::uint8_t anchors;  ///< how many anchors the cell has (Origins; 0 for most cells)
   };
+  static_assert(sizeof(CellClass) == 64, "a class in one cache line's worth of bytes");
   /// Where the images of a cell count from: the cell, then its anchors (the cell itself in the
-  /// unused places), indexed by Image::anchored.
+  /// unused places), indexed by Image::anchored. Only cells with anchors need it: for the
+  /// others (k.anchors == 0) every image counts from the cell, image_cell(c, im).
   struct Origins {
     std::int32_t from[kMaxAnchors + 1];
-    int anchors;  ///< 0: every image counts from the cell (most cells: the fast path)
   };
+  /// k: the class of c, cell_class(c).
   Origins origins(std::int32_t c, const CellClass& k) const {
-    Origins o{{c, c, c, c, c}, k.anchors};
-    for (int a = 0; a < k.anchors; ++a) o.from[1 + a] = anchor_of(c, k.anchor_column[a]);
+    Origins o{{c, c, c, c, c}};
+    const AnchorColumns& a = anchor_columns_[static_cast<std::size_t>(&k - classes_.data())];
+    for (int q = 0; q < k.anchors; ++q) o.from[1 + q] = anchor_of(c, a.dcol[q]);
     return o;
   }
   Origins origins(std::int32_t c) const { return origins(c, cell_class(c)); }
@@ -129,15 +130,8 @@ class CellGrid {
   static std::int32_t image_cell(const Origins& o, const Image& im) {
     return o.from[im.anchored] + im.delta;
   }
-  /// Calls f(cell) for the cell of each image, in order.
-  template <class F>
-  static void for_each_image_cell(const Origins& o, std::span<const Image> images, F&& f) {
-    if (o.anchors == 0) {
-      for (const Image& im : images) f(o.from[0] + im.delta);
-    } else {
-      for (const Image& im : images) f(image_cell(o, im));
-    }
-  }
+  /// The same for a cell without anchors.
+  static std::int32_t image_cell(std::int32_t c, const Image& im) { return c + im.delta; }
   const CellClass& cell_class(std::int32_t c) const { return classes_[cell_[c].cls]; }
   std::span<const Image> images(const CellClass& k) const {
     return {images_.data() + k.img_begin, images_.data() + k.img_end};
@@ -291,6 +285,10 @@ class CellGrid {
   std::vector<Column> columns_;
   HugeVector<CellInfo> cell_;
   std::vector<CellClass> classes_;
+  struct AnchorColumns {
+    std::int32_t dcol[kMaxAnchors];  ///< per anchor: its global column minus the cell's own
+  };
+  std::vector<AnchorColumns> anchor_columns_;  // by class (apart: most classes have none)
   std::vector<Image> images_;
   std::vector<Offset> offsets_;  // the distinct shifts of images_, offsets_[0] = {0, 0}
   void build_id_views() const;

@@ -285,13 +285,12 @@ void Simulation::set_wall_reach() {
   if (grid_u_ == 0.0 && std::abs(right - box_.lx) <= tol) open_walls_ &= ~2u;
 }
 
-// Scans the given neighbour images of a cell (counted from its origins) for the earliest
-// collision of disk i (at now_),
-// improving its cached pair. Branch-free: the candidates are gathered first (whole slot blocks
-// are copied and the write position advanced by the count, so no per-cell branch), then every
-// candidate's collision time is computed and masked, so the outcome of one pair test never
-// stalls the pipeline and the loads of all candidates can be in flight at once.
-void Simulation::scan(std::int32_t i, const CellGrid::Origins& base,
+// Scans the given neighbour images of a cell (of class k) for the earliest collision of disk i
+// (at now_), improving its cached pair. Branch-free: the candidates are gathered first (whole
+// slot blocks are copied and the write position advanced by the count, so no per-cell branch),
+// then every candidate's collision time is computed and masked, so the outcome of one pair test
+// never stalls the pipeline and the loads of all candidates can be in flight at once.
+void Simulation::scan(std::int32_t i, std::int32_t cell, const CellGrid::CellClass& k,
                       std::span<const CellGrid::Image> images, bool shifted) {
   const int lc = grid_.log_capacity();
   // (A crowded cell adds its spilled members, once per image: in a small periodic box one cell
@@ -304,31 +303,30 @@ void Simulation::scan(std::int32_t i, const CellGrid::Origins& base,
   // Only kernels that apply periodic shifts read the image tags (the vector ones without shifts
   // do not).
   const bool tags = shifted || kernel_ == PairKernel::kBaseline;
-  // (Cells with anchors, next to slab interfaces, count some images from those.)
-  auto gather_from = [&]<bool kAnchored>() -> std::size_t {
+  // Images count from the cell, or (cells next to a slab interface) some from its anchors.
+  auto gather_from = [&](const auto base) -> std::size_t {
     switch (lc * 2 + (tags ? 1 : 0)) {
       case 2:
-        return gather<2, false, kAnchored>(base, images);
+        return gather<2, false>(base, images);
       case 3:
-        return gather<2, true, kAnchored>(base, images);
+        return gather<2, true>(base, images);
       case 4:
-        return gather<4, false, kAnchored>(base, images);
+        return gather<4, false>(base, images);
       case 5:
-        return gather<4, true, kAnchored>(base, images);
+        return gather<4, true>(base, images);
       case 6:
-        return gather<8, false, kAnchored>(base, images);
+        return gather<8, false>(base, images);
       case 7:
-        return gather<8, true, kAnchored>(base, images);
+        return gather<8, true>(base, images);
       case 8:
-        return gather<16, false, kAnchored>(base, images);
+        return gather<16, false>(base, images);
       case 9:
-        return gather<16, true, kAnchored>(base, images);
+        return gather<16, true>(base, images);
       default:
         return gather_any(base, images);
     }
   };
-  const std::size_t n = base.anchors != 0 ? gather_from.template operator()<true>()
-                                          : gather_from.template operator()<false>();
+  const std::size_t n = k.anchors == 0 ? gather_from(cell) : gather_from(grid_.origins(cell, k));
   // Pad to a whole number of vector lanes with the disk itself. The disk never hits itself
   // (nor any image of itself): zero relative velocity makes b = r.g exactly 0, and only b < 0
   // approaches, so no lane needs a self mask.
@@ -360,9 +358,8 @@ void Simulation::scan(std::int32_t i, const CellGrid::Origins& base,
   }
 }
 
-template <std::size_t K, bool kTags, bool kAnchored>
-std::size_t Simulation::gather(const CellGrid::Origins& base,
-                               std::span<const CellGrid::Image> images) {
+template <std::size_t K, bool kTags, class Base>
+std::size_t Simulation::gather(const Base base, std::span<const CellGrid::Image> images) {
   std::int32_t* const cand = cand_.data();
   std::uint16_t* const cimg = cand_img_.data();
   const std::int32_t* const slots = grid_.slot_data();
@@ -372,8 +369,7 @@ std::size_t Simulation::gather(const CellGrid::Origins& base,
   constexpr std::size_t kCopy = K < 8 ? K : 8;
   std::size_t n = 0;
   for (std::size_t m = 0; m < images.size(); ++m) {
-    const std::int32_t c =
-        kAnchored ? CellGrid::image_cell(base, images[m]) : base.from[0] + images[m].delta;
+    const std::int32_t c = CellGrid::image_cell(base, images[m]);
     const std::int32_t* blk = slots + static_cast<std::size_t>(c) * K;
     const std::size_t cnt = count[c];
     std::memcpy(cand + n, blk, kCopy * sizeof(std::int32_t));
@@ -395,17 +391,15 @@ std::size_t Simulation::gather(const CellGrid::Origins& base,
   return n;
 }
 
-std::size_t Simulation::gather_any(const CellGrid::Origins& base,
-                                   std::span<const CellGrid::Image> images) {
+template <class Base>
+std::size_t Simulation::gather_any(const Base base, std::span<const CellGrid::Image> images) {
   std::size_t n = 0;
-  std::uint16_t tag = 0;
-  CellGrid::for_each_image_cell(base, images, [&](std::int32_t c) {
-    grid_.for_each_member(c, [&](std::int32_t j) {
+  for (std::size_t m = 0; m < images.size(); ++m) {
+    grid_.for_each_member(CellGrid::image_cell(base, images[m]), [&](std::int32_t j) {
       cand_[n] = j;
-      cand_img_[n++] = tag;
+      cand_img_[n++] = static_cast<std::uint16_t>(m);
     });
-    ++tag;
-  });
+  }
   return n;
 }
 
@@ -691,28 +685,46 @@ void Simulation::prefetch_cell(std::int32_t c) const {
   prefetch(grid_.slot_data() + (static_cast<std::size_t>(c) << grid_.log_capacity()));
 }
 
-void Simulation::prefetch_cells(const CellGrid::Origins& base,
+void Simulation::prefetch_cells(std::int32_t cell, const CellGrid::CellClass& k,
                                 std::span<const CellGrid::Image> images) const {
-  CellGrid::for_each_image_cell(base, images, [this](std::int32_t c) { prefetch_cell(c); });
+  if (k.anchors == 0) {
+    for (const CellGrid::Image& im : images) prefetch_cell(CellGrid::image_cell(cell, im));
+  } else {
+    const CellGrid::Origins o = grid_.origins(cell, k);
+    for (const CellGrid::Image& im : images) prefetch_cell(CellGrid::image_cell(o, im));
+  }
 }
 
 // The records of the members of those cells (their slot blocks must be in cache already).
-void Simulation::prefetch_members(const CellGrid::Origins& base,
+// (Plain loops: with the prefetches in a lambda, GCC 12 -O3 found it free of side effects and
+// dropped the calls, and N = 10^6 ran 20% slower.)
+void Simulation::prefetch_members(std::int32_t cell, const CellGrid::CellClass& k,
                                   std::span<const CellGrid::Image> images) const {
   const std::int32_t* const slots = grid_.slot_data();
   const std::uint16_t* const count = grid_.count_data();
   const int lc = grid_.log_capacity();
-  CellGrid::for_each_image_cell(base, images, [&](std::int32_t c) {
+  if (k.anchors == 0) {
+    for (const CellGrid::Image& im : images) {
+      const std::int32_t c = CellGrid::image_cell(cell, im);
+      const std::int32_t* blk = slots + (static_cast<std::size_t>(c) << lc);
+      const std::size_t n = std::min<std::size_t>(count[c], std::size_t{1} << lc);
+      for (std::size_t q = 0; q < n; ++q) prefetch(&kin_[blk[q]]);
+    }
+    return;
+  }
+  const CellGrid::Origins o = grid_.origins(cell, k);
+  for (const CellGrid::Image& im : images) {
+    const std::int32_t c = CellGrid::image_cell(o, im);
     const std::int32_t* blk = slots + (static_cast<std::size_t>(c) << lc);
     const std::size_t n = std::min<std::size_t>(count[c], std::size_t{1} << lc);
     for (std::size_t q = 0; q < n; ++q) prefetch(&kin_[blk[q]]);
-  });
+  }
 }
 
 // The images the pending event of a disk (its record e) will scan: the fresh ones of a crossing
 // (relative to the cell being left, as in scan), all of them otherwise.
-std::span<const CellGrid::Image> Simulation::pending_images(const Ev& e) const {
-  const CellGrid::CellClass& k = grid_.cell_class(e.cell);
+std::span<const CellGrid::Image> Simulation::pending_images(const Ev& e,
+                                                            const CellGrid::CellClass& k) const {
   return (e.pending & 3u) == kCross ? grid_.fresh_images(k, e.pending >> 2) : grid_.images(k);
 }
 
@@ -752,12 +764,14 @@ void Simulation::prefetch_neighbourhood(std::int32_t j) const {
       prefetch(observed_.base + static_cast<std::size_t>(ev_[e.partner].orig) * observed_.stride);
     }
   }
-  prefetch_cells(grid_.origins(e.cell), pending_images(e));
+  const CellGrid::CellClass& k = grid_.cell_class(e.cell);
+  prefetch_cells(e.cell, k, pending_images(e, k));
 }
 
 void Simulation::prefetch_candidates(std::int32_t j) const {
   const Ev& e = ev_[j];
-  prefetch_members(grid_.origins(e.cell), pending_images(e));
+  const CellGrid::CellClass& k = grid_.cell_class(e.cell);
+  prefetch_members(e.cell, k, pending_images(e, k));
 }
 
 void Simulation::predict(std::int32_t i) {
@@ -768,7 +782,7 @@ void Simulation::predict(std::int32_t i) {
   const std::int32_t cell = e.cell;
   const CellGrid::CellClass& k = grid_.cell_class(cell);
   ++profile_.full_scans;
-  scan(i, grid_.origins(cell, k), grid_.images(k), k.shifted & 1u);
+  scan(i, cell, k, grid_.images(k), k.shifted & 1u);
   schedule(i);
 }
 
@@ -971,7 +985,7 @@ void Simulation::execute_crossing(std::int32_t i, int face) {
   // Only the images that were not neighbours before can hold new partners.
   const CellGrid::CellClass& k = grid_.cell_class(old_cell);
   ++profile_.fresh_scans;
-  scan(i, grid_.origins(old_cell, k), grid_.fresh_images(k, face), (k.shifted >> (1 + face)) & 1u);
+  scan(i, old_cell, k, grid_.fresh_images(k, face), (k.shifted >> (1 + face)) & 1u);
   schedule(i);
 }
 

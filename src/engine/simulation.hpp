@@ -320,20 +320,24 @@ class Simulation {
   // bit 0 the piston (-x) unless its face is the grid's left edge, bit 1 the far wall (+x)
   // unless it is the grid's right edge. Set with the grid frame (set_wall_reach).
   void set_wall_reach();
-  void scan(std::int32_t i, const CellGrid::Origins& base, std::span<const CellGrid::Image> images,
-            bool shifted);
-  template <std::size_t K, bool kTags, bool kAnchored>
-  std::size_t gather(const CellGrid::Origins& base, std::span<const CellGrid::Image> images);
-  std::size_t gather_any(const CellGrid::Origins& base, std::span<const CellGrid::Image> images);
+  void scan(std::int32_t i, std::int32_t cell, const CellGrid::CellClass& k,
+            std::span<const CellGrid::Image> images, bool shifted);
+  // Base: the cell (a cell without anchors) or its CellGrid::Origins; by value, so the stores
+  // of candidates cannot alias it.
+  template <std::size_t K, bool kTags, class Base>
+  std::size_t gather(Base base, std::span<const CellGrid::Image> images);
+  template <class Base>
+  std::size_t gather_any(Base base, std::span<const CellGrid::Image> images);
   std::size_t earliest(std::int32_t i, std::size_t n, const CellGrid::Offset* img,
                        double& best) const;
   std::size_t earliest_avx2(std::int32_t i, std::size_t n, const CellGrid::Offset* img,
                             bool shifted, double& best) const;
   std::size_t earliest_avx512(std::int32_t i, std::size_t n, double& best) const;
-  std::span<const CellGrid::Image> pending_images(const Ev& e) const;
+  std::span<const CellGrid::Image> pending_images(const Ev& e, const CellGrid::CellClass& k) const;
   void prefetch_cell(std::int32_t c) const;
-  void prefetch_cells(const CellGrid::Origins& base, std::span<const CellGrid::Image> images) const;
-  void prefetch_members(const CellGrid::Origins& base,
+  void prefetch_cells(std::int32_t cell, const CellGrid::CellClass& k,
+                      std::span<const CellGrid::Image> images) const;
+  void prefetch_members(std::int32_t cell, const CellGrid::CellClass& k,
                         std::span<const CellGrid::Image> images) const;
   void prefetch_cell_record(std::int32_t j) const;
   void prefetch_neighbourhood(std::int32_t j) const;
