@@ -120,6 +120,7 @@ class CellGrid {
   };
   /// k: the class of c, cell_class(c).
   Origins origins(std::int32_t c, const CellClass& k) const {
+    static_assert(kMaxAnchors + 1 == 5, "one initializer per place of Origins::from");
     Origins o{{c, c, c, c, c}};
     const AnchorColumns& a = anchor_columns_[static_cast<std::size_t>(&k - classes_.data())];
     for (int q = 0; q < k.anchors; ++q) o.from[1 + q] = anchor_of(c, a.dcol[q]);
