@@ -369,9 +369,9 @@ void CellGrid::build_id_views() const {
     const CellClass& k = cell_class(c);
     const auto old = std::span<const std::int32_t>(nbr_.data() + nbr_offset_[c],
                                                    nbr_.data() + nbr_offset_[c + 1]);
+    const Origins o = origins(c, k);
     for (int f = 0; f < 4; ++f) {
       ids.clear();
-      const Origins o = origins(c, k);
       for (const Image& m : fresh_images(k, f))
         if (!std::binary_search(old.begin(), old.end(), image_cell(o, m)))
           ids.push_back(image_cell(o, m));

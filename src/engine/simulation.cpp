@@ -24,8 +24,15 @@ constexpr double kRebaseAfter = 16.0;
 // Spatial re-sort of the internal disk order every this many events per disk.
 constexpr std::uint64_t kResortEventsPerDisk = 32;
 
+// On x86 an asm statement, the instruction GCC emits for __builtin_prefetch(p, 1, 3): GCC 12
+// -O3 deletes calls of a function (or lambda) whose only effect is __builtin_prefetch, and
+// prefetch_members lost its whole body that way (N = 10^6 ran 20% slower).
 inline void prefetch(const void* p) {
+#if defined(__x86_64__)
+  asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(p)));
+#else
   __builtin_prefetch(p, 1, 3);
+#endif
 }
 
 // Seconds on the steady clock (any origin), for the prefetch tuner.
@@ -696,25 +703,22 @@ void Simulation::prefetch_cells(std::int32_t cell, const CellGrid::CellClass& k,
 }
 
 // The records of the members of those cells (their slot blocks must be in cache already).
-// (Plain loops: with the prefetches in a lambda, GCC 12 -O3 found it free of side effects and
-// dropped the calls, and N = 10^6 ran 20% slower.)
 void Simulation::prefetch_members(std::int32_t cell, const CellGrid::CellClass& k,
                                   std::span<const CellGrid::Image> images) const {
+  if (k.anchors == 0)
+    prefetch_members_from(cell, images);
+  else
+    prefetch_members_from(grid_.origins(cell, k), images);
+}
+
+template <class Base>
+void Simulation::prefetch_members_from(const Base base,
+                                       std::span<const CellGrid::Image> images) const {
   const std::int32_t* const slots = grid_.slot_data();
   const std::uint16_t* const count = grid_.count_data();
   const int lc = grid_.log_capacity();
-  if (k.anchors == 0) {
-    for (const CellGrid::Image& im : images) {
-      const std::int32_t c = CellGrid::image_cell(cell, im);
-      const std::int32_t* blk = slots + (static_cast<std::size_t>(c) << lc);
-      const std::size_t n = std::min<std::size_t>(count[c], std::size_t{1} << lc);
-      for (std::size_t q = 0; q < n; ++q) prefetch(&kin_[blk[q]]);
-    }
-    return;
-  }
-  const CellGrid::Origins o = grid_.origins(cell, k);
   for (const CellGrid::Image& im : images) {
-    const std::int32_t c = CellGrid::image_cell(o, im);
+    const std::int32_t c = CellGrid::image_cell(base, im);
     const std::int32_t* blk = slots + (static_cast<std::size_t>(c) << lc);
     const std::size_t n = std::min<std::size_t>(count[c], std::size_t{1} << lc);
     for (std::size_t q = 0; q < n; ++q) prefetch(&kin_[blk[q]]);
@@ -1189,9 +1193,9 @@ std::size_t Simulation::audit(double tolerance) {
     grid_.bounds(cell, x0, x1, y0, y1);
     if (gx < x0 - slack || gx > x1 + slack || y < y0 - slack || y > y1 + slack) ++problems;
     if (grid_.cell_of(i) != cell) ++problems;
-    const CellGrid::Origins o = grid_.origins(cell);
+    const CellGrid::Origins from = grid_.origins(cell);
     for (const CellGrid::Image& im : grid_.images(grid_.cell_class(cell))) {
-      for (const std::int32_t j : grid_.members(CellGrid::image_cell(o, im))) {
+      for (const std::int32_t j : grid_.members(CellGrid::image_cell(from, im))) {
         if (j <= i) continue;
         const CellGrid::Offset& o = grid_.offset(im);
         const double dx = x - o.sx - x_at(kin_[j]), dy = y - o.sy - y_at(kin_[j]);

@@ -339,6 +339,8 @@ class Simulation {
                       std::span<const CellGrid::Image> images) const;
   void prefetch_members(std::int32_t cell, const CellGrid::CellClass& k,
                         std::span<const CellGrid::Image> images) const;
+  template <class Base>  // as gather
+  void prefetch_members_from(Base base, std::span<const CellGrid::Image> images) const;
   void prefetch_cell_record(std::int32_t j) const;
   void prefetch_neighbourhood(std::int32_t j) const;
   void prefetch_candidates(std::int32_t j) const;
