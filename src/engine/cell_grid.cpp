@@ -623,7 +623,11 @@ void CellGrid::choose_layout(const GridGeometry& g, std::span<const std::int64_t
   const double dmin = kMinCellOverDiameter * g.diameter;
   const double bin = g.lx / static_cast<double>(counts.size());
   const double smax = std::max(dmin, std::min(g.ly, bin));
-  // Cell size levels dmin * sqrt(2)^k, so that slabs merge instead of every bin differing.
+  // Cell size levels dmin * sqrt(2)^k, so that slabs merge instead of every bin differing: the
+  // smallest level at least the target size (a bin's cells hold from one to two times the
+  // target occupancy; the largest level not above it, the rule until 2026-12-24, ran the headline
+  // realization 4-7% and the wide channel 3-5% slower: more crossings), at most smax.
+  const int top = static_cast<int>(std::floor(2.0 * std::log2(smax / dmin)));
   auto level_of = [&](std::int64_t count) {
     const double n = static_cast<double>(count) / (bin * g.ly);
     const double occ = target_occupancy > 0
@@ -631,7 +635,7 @@ void CellGrid::choose_layout(const GridGeometry& g, std::span<const std::int64_t
                            : auto_occupancy(0.25 * std::numbers::pi * n * g.diameter * g.diameter);
     const double s = n > 0 ? std::sqrt(occ / n) : smax;
     const double clamped = std::clamp(s, dmin, smax);
-    return static_cast<int>(std::floor(2.0 * std::log2(clamped / dmin)));
+    return std::min(top, static_cast<int>(std::ceil(2.0 * std::log2(clamped / dmin))));
   };
   // Aspect levels: w / h = 2^k, k = 0 .. log2(kMaxAspect).
   auto stretch_of = [&](std::size_t b) {

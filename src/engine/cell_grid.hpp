@@ -57,7 +57,8 @@ class CellGrid {
 
   /// Slab layout for a density profile: counts per bin of width lx/bins, target disks per cell
   /// (<= 0: auto_occupancy of each bin's own packing fraction).
-  /// Adjacent bins with the same (power-of-sqrt2 quantised) cell size merge into one slab.
+  /// A bin's cell size is the smallest level dmin * sqrt(2)^k at least its target size (at
+  /// most the bin width and the box height); adjacent bins of one level merge into one slab.
   static void choose_layout(const GridGeometry& g, std::span<const std::int64_t> counts,
                             double target_occupancy, std::vector<double>& x_edges,
                             std::vector<double>& cell_sizes);

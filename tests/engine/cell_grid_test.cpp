@@ -167,10 +167,13 @@ TEST(CellGrid, ChooseLayoutGivesValidSlabsFollowingTheDensity) {
     }
   }
   // Dense left end gets finer cells than the dilute right end; target one disk per cell there:
-  // s ~ sqrt(1/n) within a factor sqrt(2) of quantisation (clamped at the diameter).
+  // the smallest level (a power of sqrt(2) times the minimum) at least s = sqrt(1/n), so from
+  // s up to sqrt(2) s (the minimum, a diameter, when s is below it).
   EXPECT_LT(sizes.front(), sizes.back());
   const double n_dense = 0.5 / (3.14159265358979 * g.diameter * g.diameter / 4);
-  EXPECT_LE(sizes.front(), std::max(1.0001 * g.diameter, std::sqrt(1.0 / n_dense)) * (1 + 1e-9));
+  const double target = std::max(1.0001 * g.diameter, std::sqrt(1.0 / n_dense));
+  EXPECT_GE(sizes.front(), target * (1 - 1e-9));
+  EXPECT_LT(sizes.front(), std::sqrt(2.0) * target);
 }
 
 TEST(CellGrid, StreamingGasGetsCellsStretchedAlongTheStreamAtTheSameArea) {
@@ -643,13 +646,15 @@ TEST(CellGrid, OneCrowdedCellDoesNotGrowTheBlocks) {
 // Where slabs' rows do not line up, the images across the interface count from a per-cell
 // anchor, so the rows of an interface column share a few classes: the class count (what a scan
 // there reads: the class and its images) must not grow with the number of rows. Before
-// anchors, every interface cell had a class of its own: 16,000 in a 120,000-disk shock.
+// anchors, every interface cell had a class of its own: 16,000 in a 120,000-disk shock. (The
+// smaller box is 8 high, not 2: at 2 its slabs' rows happen to line up 2:1, which gives fewer
+// classes than rows in general do.)
 TEST(CellGrid, SlabInterfacesShareClassesHoweverManyRows) {
   for (int px = 0; px < 2; ++px)
     for (int py = 0; py < 2; ++py) {
       std::size_t classes[2], cells[2], interface_cells[2];
       for (int tall = 0; tall < 2; ++tall) {
-        const Case c{"slabs", {30.0, tall ? 8.0 : 2.0, px == 1, py == 1, 0.05}, true};
+        const Case c{"slabs", {30.0, tall ? 32.0 : 8.0, px == 1, py == 1, 0.05}, true};
         SCOPED_TRACE(describe(c) + (tall ? " tall" : ""));
         CellGrid grid;
         build(grid, c);
