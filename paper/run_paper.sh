@@ -144,4 +144,13 @@ rm -rf "$RESULTS"
 mv "$RESULTS.new" "$RESULTS"
 log "report"
 "$HS" report "$RESULTS" --out paper/REPORT.md
+# paper/BEYOND.md and its figures read the paper's channel from paper/results too (beside the
+# committed paper/results-beyond, paper/run_beyond.sh): new results here make them anew.
+if [ "$RESULTS" = paper/results ] && [ -d paper/results-beyond ]; then
+  log "beyond report"
+  $PY python/beyond_report.py --paper paper/results --beyond paper/results-beyond --binary "$HS" \
+    --out paper/BEYOND.md
+  MPLBACKEND=Agg $PY python/fig_beyond.py --paper paper/results --beyond paper/results-beyond \
+    --out "$FIGS" >/dev/null || log "beyond figures skipped"
+fi
 log "done: $FIGS, $RESULTS, paper/REPORT.md"
