@@ -627,7 +627,9 @@ void CellGrid::choose_layout(const GridGeometry& g, std::span<const std::int64_t
   // smallest level at least the target size (a bin's cells hold from one to two times the
   // target occupancy; the largest level not above it, the rule until 2026-12-24, ran the headline
   // realization 4-7% and the wide channel 3-5% slower: more crossings), at most smax.
-  const int top = static_cast<int>(std::floor(2.0 * std::log2(smax / dmin)));
+  // (The level of size s, not rounded: size_of below is its inverse.)
+  auto exact_level = [&](double s) { return 2.0 * std::log2(s / dmin); };
+  const int top = static_cast<int>(std::floor(exact_level(smax)));
   auto level_of = [&](std::int64_t count) {
     const double n = static_cast<double>(count) / (bin * g.ly);
     const double occ = target_occupancy > 0
@@ -635,7 +637,7 @@ void CellGrid::choose_layout(const GridGeometry& g, std::span<const std::int64_t
                            : auto_occupancy(0.25 * std::numbers::pi * n * g.diameter * g.diameter);
     const double s = n > 0 ? std::sqrt(occ / n) : smax;
     const double clamped = std::clamp(s, dmin, smax);
-    return std::min(top, static_cast<int>(std::ceil(2.0 * std::log2(clamped / dmin))));
+    return std::min(top, static_cast<int>(std::ceil(exact_level(clamped))));
   };
   // Aspect levels: w / h = 2^k, k = 0 .. log2(kMaxAspect).
   auto stretch_of = [&](std::size_t b) {

@@ -664,7 +664,7 @@ TEST(CellGrid, SlabInterfacesShareClassesHoweverManyRows) {
         for (std::int32_t cell = 0; cell < grid.num_cells(); ++cell)
           interface_cells[tall] += grid.cell_class(cell).anchors > 0 ? 1 : 0;
       }
-      SCOPED_TRACE(describe({"slabs", {30.0, 2.0, px == 1, py == 1, 0.05}, true}));
+      SCOPED_TRACE(describe({"slabs", {30.0, 8.0, px == 1, py == 1, 0.05}, true}));
       ASSERT_GT(cells[1], 3 * cells[0]) << "the tall box must have ~4x the cells";
       ASSERT_GT(interface_cells[1], 3 * interface_cells[0]) << "and ~4x the interface cells";
       EXPECT_LE(classes[1], classes[0] + classes[0] / 4)
