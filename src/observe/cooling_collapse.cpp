@@ -2,24 +2,94 @@
 
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 
 namespace hardshock {
 
+namespace {
+constexpr double kNoBurst = -std::numeric_limits<double>::infinity();
+}  // namespace
+
 CollapseGuard::CollapseGuard(std::size_t n, std::uint32_t max_burst, double window_fraction,
-                             double time_origin)
-    : burst_(n, Burst{-std::numeric_limits<double>::infinity(), 0}),
-      max_burst_(max_burst),
+                             double time_origin, Window window)
+    : max_burst_(max_burst),
       fraction_(window_fraction),
       window_(window_fraction),
-      origin_(time_origin) {}
+      origin_(time_origin),
+      mode_(window),
+      last_time_(kNoBurst) {
+  if (window == Window::kFollowsMeanFreeTime)
+    burst_.assign(n, Burst{kNoBurst, 0, kEmpty});
+  else
+    open_.assign(kMinPlaces, Burst{kNoBurst, 0, kEmpty});
+}
 
 void CollapseGuard::set_mean_free_time(double tau) {
+  if (mode_ == Window::kFixed)
+    throw std::logic_error(
+        "CollapseGuard::set_mean_free_time: this guard's window is fixed (build it with "
+        "Window::kFollowsMeanFreeTime)");
   if (tau > 0 && tau < std::numeric_limits<double>::infinity()) window_ = fraction_ * tau;
 }
 
-void CollapseGuard::count(std::int32_t disk, const PairImpact& p) {
-  const auto k = static_cast<std::size_t>(disk);
-  Burst& b = burst_[k];
+CollapseGuard::Burst& CollapseGuard::open_burst(std::int32_t disk, double now) {
+  Burst& b = open_[static_cast<std::size_t>(disk) & (open_.size() - 1)];
+  if (b.disk == disk) return b;
+  if (!spill_.empty()) [[unlikely]]
+    if (Burst* s = find_spilled(disk, now)) return *s;
+  // A new burst, begun empty at now (count() makes it {now, 1}, as it restarts a closed one).
+  // It takes its place if that holds a closed burst (a free place's start is -inf: closed).
+  if (!(now - b.start <= window_)) {
+    b = Burst{now, 0, disk};
+    return b;
+  }
+  return spill(disk, now);
+}
+
+CollapseGuard::Burst* CollapseGuard::find_spilled(std::int32_t disk, double now) {
+  // Closed bursts leave the list as they are met (see spill: dropping them changes nothing).
+  for (std::size_t k = 0; k < spill_.size();) {
+    if (spill_[k].disk == disk) return &spill_[k];
+    if (!(now - spill_[k].start <= window_)) {
+      spill_[k] = spill_.back();
+      spill_.pop_back();
+    } else {
+      ++k;
+    }
+  }
+  return nullptr;
+}
+
+CollapseGuard::Burst& CollapseGuard::spill(std::int32_t disk, double now) {
+  spill_.push_back(Burst{now, 0, disk});
+  if (spill_.size() <= kMaxSpill) return spill_.back();
+  // Too many open bursts share places: twice the places, with the open bursts only. A burst
+  // with now - start > window fails the test count() extends a burst by, and so it does at
+  // every later impact (no earlier; the rounded difference is monotone in the time), so
+  // dropping it changes nothing.
+  std::vector<Burst> open;
+  for (const Burst& o : open_)
+    if (o.disk != kEmpty && now - o.start <= window_) open.push_back(o);
+  for (const Burst& o : spill_)
+    if (now - o.start <= window_) open.push_back(o);
+  std::size_t places = open_.size();
+  do {
+    places *= 2;
+    open_.assign(places, Burst{kNoBurst, 0, kEmpty});
+    spill_.clear();
+    for (const Burst& o : open) {
+      Burst& to = open_[static_cast<std::size_t>(o.disk) & (places - 1)];
+      if (to.disk == kEmpty)
+        to = o;
+      else
+        spill_.push_back(o);
+    }
+  } while (2 * spill_.size() > kMaxSpill);
+  Burst& b = open_[static_cast<std::size_t>(disk) & (places - 1)];
+  return b.disk == disk ? b : *find_spilled(disk, now);
+}
+
+void CollapseGuard::count(Burst& b, std::int32_t disk, const PairImpact& p) {
   if (p.time - b.start <= window_) {
     ++b.count;
   } else {
@@ -27,28 +97,40 @@ void CollapseGuard::count(std::int32_t disk, const PairImpact& p) {
     b.count = 1;
   }
   if (b.count > max_seen_) max_seen_ = b.count;
-  if (b.count > max_burst_) {
-    char buf[512];
-    const double t = p.time - origin_;
-    std::snprintf(
-        buf, sizeof buf,
-        "inelastic collapse detected at t = %.6g tau1, x = %.4g, y = %.4g lambda1, disks %d and %d "
-        "(%s%s%u collisions of disk %d within %.3g tau1, eps = %.3g): the run stopped and wrote "
-        "nothing; use collision.model = \"tc\" (Luding & McNamara 1998) or a larger restitution",
-        t, p.x, p.y, static_cast<int>(p.i), static_cast<int>(p.j), label_.c_str(),
-        label_.empty() ? "" : ", ", static_cast<unsigned>(b.count), static_cast<int>(disk),
-        p.time - b.start, p.restitution);
-    InelasticCollapseError e(buf);
-    e.time = t;
-    e.i = p.i;
-    e.j = p.j;
-    throw e;
-  }
+  if (b.count > max_burst_) [[unlikely]]
+    collapsed(b, disk, p);
+}
+
+void CollapseGuard::collapsed(const Burst& b, std::int32_t disk, const PairImpact& p) const {
+  char buf[512];
+  const double t = p.time - origin_;
+  std::snprintf(
+      buf, sizeof buf,
+      "inelastic collapse detected at t = %.6g tau1, x = %.4g, y = %.4g lambda1, disks %d and %d "
+      "(%s%s%u collisions of disk %d within %.3g tau1, eps = %.3g): the run stopped and wrote "
+      "nothing; use collision.model = \"tc\" (Luding & McNamara 1998) or a larger restitution",
+      t, p.x, p.y, static_cast<int>(p.i), static_cast<int>(p.j), label_.c_str(),
+      label_.empty() ? "" : ", ", static_cast<unsigned>(b.count), static_cast<int>(disk),
+      p.time - b.start, p.restitution);
+  InelasticCollapseError e(buf);
+  e.time = t;
+  e.i = p.i;
+  e.j = p.j;
+  throw e;
 }
 
 void CollapseGuard::on_pair(const PairImpact& p) {
-  count(p.i, p);
-  count(p.j, p);
+  if (mode_ == Window::kFollowsMeanFreeTime) {
+    count(burst_[static_cast<std::size_t>(p.i)], p.i, p);
+    count(burst_[static_cast<std::size_t>(p.j)], p.j, p);
+    return;
+  }
+  // Dropping closed bursts is exact only for impacts in time order.
+  if (p.time < last_time_) [[unlikely]]
+    throw std::logic_error("CollapseGuard::on_pair: impacts out of time order");
+  last_time_ = p.time;
+  count(open_burst(p.i, p.time), p.i, p);
+  count(open_burst(p.j, p.time), p.j, p);
 }
 
 }  // namespace hardshock

@@ -226,7 +226,8 @@ void Cooling::run(Realization& r, const RealizationContext& ctx) const {
   const double e0 = sim.kinetic_energy();
   // ---- phase 2: cool
   CollapseGuard guard =
-      make_collapse_guard(cfg_, g_.n, 0.0, "realization " + std::to_string(ctx.index));
+      make_collapse_guard(cfg_, g_.n, 0.0, "realization " + std::to_string(ctx.index),
+                          CollapseGuard::Window::kFollowsMeanFreeTime);
   sim.set_observer(&guard);
   CoolingSampler sampler(0.0, times_, g_.lx, g_.ly, g_.n);
   sampler.set_guard(&guard, kT1);

@@ -65,9 +65,9 @@ ObservableSetup observable_setup(const Config& cfg, const SystemGeometry& g, dou
 }
 
 CollapseGuard make_collapse_guard(const Config& cfg, std::size_t n, double time_origin,
-                                  std::string label) {
+                                  std::string label, CollapseGuard::Window window) {
   CollapseGuard guard(n, static_cast<std::uint32_t>(cfg.integer("collapse.collisions")),
-                      cfg.real("collapse.window"), time_origin);
+                      cfg.real("collapse.window"), time_origin, window);
   guard.set_label(std::move(label));
   return guard;
 }

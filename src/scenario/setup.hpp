@@ -36,9 +36,11 @@ Boundaries boundaries_from(const Config& cfg, const SystemGeometry& g);
 std::unique_ptr<Simulation> make_simulation(const Config& cfg, std::uint64_t seed);
 
 /// The inelastic collapse guard of a realization (collapse.collisions, collapse.window); times
-/// in its message are relative to `time_origin` (tau1), `label` names the realization.
+/// in its message are relative to `time_origin` (tau1), `label` names the realization, and
+/// `window` says whether its window follows the mean free time (cooling) or stays fixed.
 CollapseGuard make_collapse_guard(const Config& cfg, std::size_t n, double time_origin,
-                                  std::string label);
+                                  std::string label,
+                                  CollapseGuard::Window window = CollapseGuard::Window::kFixed);
 
 /// What the observables of a measurement phase from engine time t_start to t_start + duration
 /// (tau1) are built from (observe/observable.hpp).

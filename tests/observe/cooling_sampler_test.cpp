@@ -77,7 +77,7 @@ TEST(CoolingSampler, CoarseTemperatureRemovesTheCellFlowAndIsUnbiased) {
                  synthetic::box(static_cast<double>(kSide), static_cast<double>(kSide)),
                  ElasticRule{});
   CoolingSampler sampler(0.0, {0.0}, kSide, kSide, n, static_cast<double>(kPerCell));
-  CollapseGuard guard(n, 1000, 1e-6);
+  CollapseGuard guard(n, 1000, 1e-6, 0.0, CollapseGuard::Window::kFollowsMeanFreeTime);
   sampler.set_guard(&guard, 0.5);
   sampler.execute(sim);
   ASSERT_TRUE(sampler.done());

@@ -223,25 +223,34 @@ Boundaries open_box() {
 }  // namespace
 
 TEST(CollapseGuard, CatchesTheCollapseOfARow) {
+  // Both storages of the guard (a table of the open bursts for a fixed window, a record per
+  // disk for one that follows the mean free time) stop the run at the same impact.
   for (bool squeeze : {true, false}) {
-    Simulation sim(row_of_ten(squeeze), 1.0, open_box(), ConstantRestitution{0.3});
-    CollapseGuard guard(10);
-    sim.set_observer(&guard);
-    try {
-      sim.run_until(20.0);
-      ADD_FAILURE() << "no collapse detected; collisions " << sim.counters().collisions;
-    } catch (const InelasticCollapseError& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find("inelastic collapse detected at t = "), std::string::npos) << what;
-      EXPECT_NE(what.find("use collision.model = \"tc\" (Luding & McNamara 1998)"),
-                std::string::npos)
-          << what;
-      EXPECT_EQ(what.find('\n'), std::string::npos);  // one line
-      EXPECT_GT(e.time, 0.3);                         // the first impact
-      EXPECT_LT(e.time, 20.0);
-      EXPECT_EQ(std::abs(e.i - e.j), 1) << what;  // neighbours on the line
-      EXPECT_GT(sim.counters().collisions, CollapseGuard::kDefaultMaxBurst);
+    double stopped[2] = {-1.0, -2.0};
+    for (const auto window :
+         {CollapseGuard::Window::kFixed, CollapseGuard::Window::kFollowsMeanFreeTime}) {
+      Simulation sim(row_of_ten(squeeze), 1.0, open_box(), ConstantRestitution{0.3});
+      CollapseGuard guard(10, CollapseGuard::kDefaultMaxBurst,
+                          CollapseGuard::kDefaultWindowFraction, 0.0, window);
+      sim.set_observer(&guard);
+      try {
+        sim.run_until(20.0);
+        ADD_FAILURE() << "no collapse detected; collisions " << sim.counters().collisions;
+      } catch (const InelasticCollapseError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("inelastic collapse detected at t = "), std::string::npos) << what;
+        EXPECT_NE(what.find("use collision.model = \"tc\" (Luding & McNamara 1998)"),
+                  std::string::npos)
+            << what;
+        EXPECT_EQ(what.find('\n'), std::string::npos);  // one line
+        EXPECT_GT(e.time, 0.3);                         // the first impact
+        EXPECT_LT(e.time, 20.0);
+        EXPECT_EQ(std::abs(e.i - e.j), 1) << what;  // neighbours on the line
+        EXPECT_GT(sim.counters().collisions, CollapseGuard::kDefaultMaxBurst);
+        stopped[window == CollapseGuard::Window::kFixed ? 0 : 1] = e.time;
+      }
     }
+    EXPECT_EQ(stopped[0], stopped[1]) << "squeeze " << squeeze;
   }
 }
 
