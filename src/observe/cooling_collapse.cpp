@@ -33,13 +33,13 @@ void CollapseGuard::set_mean_free_time(double tau) {
 }
 
 CollapseGuard::Burst& CollapseGuard::open_burst(std::int32_t disk, double now) {
-  Burst& b = open_[static_cast<std::size_t>(disk) & (open_.size() - 1)];
+  Burst& b = place_of(disk);
   if (b.disk == disk) return b;
   if (!spill_.empty()) [[unlikely]]
     if (Burst* s = find_spilled(disk, now)) return *s;
   // A new burst, begun empty at now (count() makes it {now, 1}, as it restarts a closed one).
   // It takes its place if that holds a closed burst (a free place's start is -inf: closed).
-  if (!(now - b.start <= window_)) {
+  if (!open_at(b, now)) {
     b = Burst{now, 0, disk};
     return b;
   }
@@ -50,7 +50,7 @@ CollapseGuard::Burst* CollapseGuard::find_spilled(std::int32_t disk, double now)
   // Closed bursts leave the list as they are met (see spill: dropping them changes nothing).
   for (std::size_t k = 0; k < spill_.size();) {
     if (spill_[k].disk == disk) return &spill_[k];
-    if (!(now - spill_[k].start <= window_)) {
+    if (!open_at(spill_[k], now)) {
       spill_[k] = spill_.back();
       spill_.pop_back();
     } else {
@@ -63,34 +63,32 @@ CollapseGuard::Burst* CollapseGuard::find_spilled(std::int32_t disk, double now)
 CollapseGuard::Burst& CollapseGuard::spill(std::int32_t disk, double now) {
   spill_.push_back(Burst{now, 0, disk});
   if (spill_.size() <= kMaxSpill) return spill_.back();
-  // Too many open bursts share places: twice the places, with the open bursts only. A burst
-  // with now - start > window fails the test count() extends a burst by, and so it does at
-  // every later impact (no earlier; the rounded difference is monotone in the time), so
-  // dropping it changes nothing.
+  // Too many open bursts share places: twice the places, with the open bursts only (open_at:
+  // a closed burst stays closed at every later impact, so dropping it changes nothing; a free
+  // place's start is -inf, closed).
   std::vector<Burst> open;
-  for (const Burst& o : open_)
-    if (o.disk != kEmpty && now - o.start <= window_) open.push_back(o);
-  for (const Burst& o : spill_)
-    if (now - o.start <= window_) open.push_back(o);
+  for (const std::vector<Burst>* from : {&open_, &spill_})
+    for (const Burst& o : *from)
+      if (open_at(o, now)) open.push_back(o);
   std::size_t places = open_.size();
   do {
     places *= 2;
     open_.assign(places, Burst{kNoBurst, 0, kEmpty});
     spill_.clear();
     for (const Burst& o : open) {
-      Burst& to = open_[static_cast<std::size_t>(o.disk) & (places - 1)];
+      Burst& to = place_of(o.disk);
       if (to.disk == kEmpty)
         to = o;
       else
         spill_.push_back(o);
     }
   } while (2 * spill_.size() > kMaxSpill);
-  Burst& b = open_[static_cast<std::size_t>(disk) & (places - 1)];
+  Burst& b = place_of(disk);
   return b.disk == disk ? b : *find_spilled(disk, now);
 }
 
 void CollapseGuard::count(Burst& b, std::int32_t disk, const PairImpact& p) {
-  if (p.time - b.start <= window_) {
+  if (open_at(b, p.time)) {
     ++b.count;
   } else {
     b.start = p.time;

@@ -82,6 +82,10 @@ class CollapseGuard : public CollisionObserver {
   };
   static_assert(sizeof(Burst) == 16);
   static constexpr std::int32_t kEmpty = -1;  // a free slot of the table
+  // The one test of whether a burst is still open at `now`: count() extends it by this test,
+  // and the table drops a burst only when it fails (it then fails for every later impact: no
+  // earlier, and the rounded difference is monotone in the time).
+  bool open_at(const Burst& b, double now) const { return now - b.start <= window_; }
   void count(Burst& b, std::int32_t disk, const PairImpact& impact);
   [[noreturn]] void collapsed(const Burst& b, std::int32_t disk, const PairImpact& impact) const;
   // Window::kFixed: the disk's burst, found, or begun empty at now.
@@ -100,6 +104,9 @@ class CollapseGuard : public CollisionObserver {
   static constexpr std::size_t kMaxSpill = 16;
   std::vector<Burst> open_;
   std::vector<Burst> spill_;
+  Burst& place_of(std::int32_t disk) {
+    return open_[static_cast<std::size_t>(disk) & (open_.size() - 1)];
+  }
   std::uint32_t max_burst_;
   double fraction_, window_, origin_;
   Window mode_;
