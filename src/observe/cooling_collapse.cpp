@@ -6,10 +6,6 @@
 
 namespace hardshock {
 
-namespace {
-constexpr double kNoBurst = -std::numeric_limits<double>::infinity();
-}  // namespace
-
 CollapseGuard::CollapseGuard(std::size_t n, std::uint32_t max_burst, double window_fraction,
                              double time_origin, Window window)
     : max_burst_(max_burst),
@@ -17,11 +13,11 @@ CollapseGuard::CollapseGuard(std::size_t n, std::uint32_t max_burst, double wind
       window_(window_fraction),
       origin_(time_origin),
       mode_(window),
-      last_time_(kNoBurst) {
+      last_time_(-std::numeric_limits<double>::infinity()) {
   if (window == Window::kFollowsMeanFreeTime)
-    burst_.assign(n, Burst{kNoBurst, 0, kEmpty});
+    burst_.assign(n, kFree);
   else
-    open_.assign(kMinPlaces, Burst{kNoBurst, 0, kEmpty});
+    open_.assign(kMinPlaces, kFree);
 }
 
 void CollapseGuard::set_mean_free_time(double tau) {
@@ -73,7 +69,7 @@ CollapseGuard::Burst& CollapseGuard::spill(std::int32_t disk, double now) {
   std::size_t places = open_.size();
   do {
     places *= 2;
-    open_.assign(places, Burst{kNoBurst, 0, kEmpty});
+    open_.assign(places, kFree);
     spill_.clear();
     for (const Burst& o : open) {
       Burst& to = place_of(o.disk);

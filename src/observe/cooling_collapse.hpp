@@ -26,6 +26,7 @@
 // the old window might still grow under the new one: that guard keeps a record per disk.
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -82,6 +83,8 @@ class CollapseGuard : public CollisionObserver {
   };
   static_assert(sizeof(Burst) == 16);
   static constexpr std::int32_t kEmpty = -1;  // a free slot of the table
+  // A free slot, or a disk without a burst yet: begun at -inf, so closed at every impact.
+  static constexpr Burst kFree{-std::numeric_limits<double>::infinity(), 0, kEmpty};
   // The one test of whether a burst is still open at `now`: count() extends it by this test,
   // and the table drops a burst only when it fails (it then fails for every later impact: no
   // earlier, and the rounded difference is monotone in the time).
