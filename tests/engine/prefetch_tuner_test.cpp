@@ -8,14 +8,18 @@ using namespace hardshock;
 
 namespace {
 
-constexpr PrefetchTuner::Spans kSpans{.trial = 10, .min_epoch = 100, .max_epoch = 400};
+constexpr PrefetchTuner::Spans kSpans{.trial = 10, .passes = 4, .min_epoch = 100, .max_epoch = 400};
+constexpr int kSlices = PrefetchTuner::kDepths * 4;
+// The order of the slices of a round: forward, backward, forward, backward.
+constexpr int kOrder[kSlices] = {0, 1, 2, 2, 1, 0, 0, 1, 2, 2, 1, 0};
 
-// Runs one round of trials in which depth k takes seconds[k]; the clock advances by that much.
+// Runs one round of trials in which every slice of depth k takes seconds[k]; the clock advances
+// by that much.
 void trial_round(PrefetchTuner& t, double& clock, const double (&seconds)[3]) {
-  for (int k = 0; k < PrefetchTuner::kDepths; ++k) {
-    ASSERT_EQ(t.depth(), static_cast<Prefetch>(k)) << "trial " << k;
+  for (int s = 0; s < kSlices; ++s) {
+    ASSERT_EQ(t.depth(), static_cast<Prefetch>(kOrder[s])) << "slice " << s;
     ASSERT_EQ(t.span_events(), kSpans.trial);
-    clock += seconds[k];
+    clock += seconds[kOrder[s]];
     t.end_span(clock);
   }
 }
@@ -57,21 +61,24 @@ TEST(PrefetchTuner, TheEpochDoublesWhileTheSameDepthWinsAndResetsWhenAnotherDoes
 }
 
 TEST(PrefetchTuner, TimePausedIsNotCounted) {
-  PrefetchTuner t(kSpans);
+  // One pass: a round is one slice of each depth, and the times are those slices'.
+  PrefetchTuner t({.trial = 10, .passes = 1, .min_epoch = 100, .max_epoch = 400});
   t.resume(0.0);
   // Depth near: 1 s of events, 100 s paused (a system event), 1 s more: 2 s counted.
   t.pause(1.0);
   t.resume(101.0);
   t.end_span(102.0);
-  EXPECT_DOUBLE_EQ(t.trial_seconds()[0], 2.0);
   // Light: paused at its end, resumed later; the span ends while paused.
   t.pause(105.0);
   t.end_span(200.0);
-  EXPECT_DOUBLE_EQ(t.trial_seconds()[1], 3.0);
   // Deep: the span started at 200 (end_span resumes); a second resume without a pause (a loop
   // left by an exception) drops the time before it.
+  ASSERT_EQ(t.depth(), Prefetch::kDeep);
   t.resume(250.0);
   t.end_span(250.5);
+  EXPECT_EQ(t.rounds(), 1u);
+  EXPECT_DOUBLE_EQ(t.trial_seconds()[0], 2.0);
+  EXPECT_DOUBLE_EQ(t.trial_seconds()[1], 3.0);
   EXPECT_DOUBLE_EQ(t.trial_seconds()[2], 0.5);
   EXPECT_EQ(t.depth(), Prefetch::kDeep);
 }
@@ -82,4 +89,43 @@ TEST(PrefetchTuner, TiesGoToTheShallowerDepth) {
   t.resume(clock);
   trial_round(t, clock, {1.0, 1.0, 1.0});
   EXPECT_EQ(t.depth(), Prefetch::kNear);
+}
+
+// A host slowed by its neighbours for one slice must not decide: the depth's time is the
+// median of its slices. Here deep is the fastest in three passes of four and its slice in the
+// second pass took 10x as long; near and light are the same throughout.
+TEST(PrefetchTuner, OneSlowSliceDoesNotDecide) {
+  PrefetchTuner t(kSpans);
+  double clock = 0.0;
+  t.resume(clock);
+  int deep_slices = 0;
+  for (int s = 0; s < kSlices; ++s) {
+    ASSERT_EQ(t.depth(), static_cast<Prefetch>(kOrder[s])) << "slice " << s;
+    double seconds = kOrder[s] == 2 ? 1.0 : 1.5;
+    if (kOrder[s] == 2 && deep_slices++ == 1) seconds = 10.0;
+    clock += seconds;
+    t.end_span(clock);
+  }
+  EXPECT_EQ(t.winner(), Prefetch::kDeep)
+      << "deep's median " << t.trial_seconds()[2] << " s against light's " << t.trial_seconds()[1];
+  EXPECT_DOUBLE_EQ(t.trial_seconds()[2], 1.0);
+  EXPECT_DOUBLE_EQ(t.trial_seconds()[1], 1.5);
+}
+
+// A host that speeds up steadily during a round must favour no depth: with every depth equally
+// fast, the slices alternate their order so that each depth's median sees the same host, and the
+// tie goes to near. (Run in one fixed order, the depth tried last would win.)
+TEST(PrefetchTuner, ASteadyDriftOfTheHostFavoursNoDepth) {
+  PrefetchTuner t(kSpans);
+  double clock = 0.0;
+  t.resume(clock);
+  for (int s = 0; s < kSlices; ++s) {
+    ASSERT_EQ(t.depth(), static_cast<Prefetch>(kOrder[s])) << "slice " << s;
+    clock += 2.0 - 0.125 * s;  // each slice a little faster than the one before
+    t.end_span(clock);
+  }
+  EXPECT_EQ(t.winner(), Prefetch::kNear)
+      << "medians: near " << t.trial_seconds()[0] << " s, light " << t.trial_seconds()[1]
+      << " s, deep " << t.trial_seconds()[2] << " s";
+  EXPECT_DOUBLE_EQ(t.trial_seconds()[0], t.trial_seconds()[2]);
 }
