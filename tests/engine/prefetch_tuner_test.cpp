@@ -9,7 +9,7 @@ using namespace hardshock;
 namespace {
 
 constexpr PrefetchTuner::Spans kSpans{.trial = 10, .passes = 4, .min_epoch = 100, .max_epoch = 400};
-constexpr int kSlices = PrefetchTuner::kDepths * 4;
+constexpr int kSlices = PrefetchTuner::kDepths * kSpans.passes;
 // The order of the slices of a round: forward, backward, forward, backward.
 constexpr int kOrder[kSlices] = {0, 1, 2, 2, 1, 0, 0, 1, 2, 2, 1, 0};
 

@@ -659,12 +659,14 @@ TEST(Determinism, EveryCalendarLayoutGivesTheSameRun) {
 // events, and the periodic box the shifted images.
 TEST(Determinism, EveryPrefetchDepthGivesTheSameRun) {
   const Prefetch depths[] = {Prefetch::kNear, Prefetch::kLight, Prefetch::kDeep, Prefetch::kAuto};
+  constexpr PrefetchTuner::Spans kSpans{
+      .trial = 64, .passes = 4, .min_epoch = 256, .max_epoch = 1024};
   for (const bool periodic_box : {true, false}) {
     const Config cfg = gas_config(3000, 0.3, periodic_box);
     std::vector<RunRecord> runs;
     for (const Prefetch depth : depths) {
       auto sim = make_simulation(cfg, 23);
-      sim->set_prefetch(depth, {.trial = 64, .passes = 4, .min_epoch = 256, .max_epoch = 1024});
+      sim->set_prefetch(depth, kSpans);
       ASSERT_EQ(sim->prefetch_setting(), depth);
       runs.push_back(record_run(*sim, 40.0, 0.25));
       ASSERT_GT(runs.back().rec.impacts.size(), 20000u);
@@ -672,7 +674,9 @@ TEST(Determinism, EveryPrefetchDepthGivesTheSameRun) {
       ASSERT_GT(runs.back().events, 32u * 3000u);
       if (depth == Prefetch::kAuto) {
         // The trials are counted in events, so how many rounds ran is known.
-        EXPECT_GE(sim->prefetch_tuner().rounds(), runs.back().events / (3 * 4 * 64 + 1024));
+        EXPECT_GE(sim->prefetch_tuner().rounds(),
+                  runs.back().events /
+                      (PrefetchTuner::kDepths * kSpans.passes * kSpans.trial + kSpans.max_epoch));
       } else {
         EXPECT_EQ(sim->prefetch_depth(), depth);
         EXPECT_EQ(sim->prefetch_tuner().rounds(), 0u);
