@@ -6,7 +6,10 @@
 // Table 1: N = 32,400 at eta = 0.012, 0.1, 0.4, 0.65: collisions per second, events per
 //          collision, wall time of the measured segment.
 // Table 2: cost per collision (ns) against N at eta = 0.1.
-// Both report Simulation::bytes_per_disk().
+// Both report Simulation::bytes_per_disk(). Before them, the host's memory latency (a pointer
+// chase through 1-64 MiB, bench/memory_probe.hpp): a large system's rate depends on it.
+//   ./build/bin/bench_engine --memory        the latency line alone
+//   ./build/bin/bench_engine --memory --single N ETA COLL   the line, then the one run
 // The measured run is split into segments; the rate printed is the median over segments (the
 // machine is noisy), with the best segment alongside.
 #include <sched.h>
@@ -25,6 +28,7 @@
 #include "engine/lattice_start.hpp"
 #include "engine/rng.hpp"
 #include "engine/simulation.hpp"
+#include "memory_probe.hpp"
 #include "physics/collision_rules.hpp"
 #include "physics/initial_state.hpp"
 
@@ -136,6 +140,7 @@ int main(int argc, char** argv) {
   std::size_t single_n = 0;  // --single N ETA COLL: one run, for profiling
   double single_eta = 0;
   std::uint64_t single_coll = 0;
+  bool memory = false;  // --memory: the latency line (alone, or before --single's run)
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--quick"))
       quick = true;
@@ -147,6 +152,8 @@ int main(int argc, char** argv) {
       scaling = false;
     else if (!std::strcmp(argv[a], "--no-table"))
       table = false;
+    else if (!std::strcmp(argv[a], "--memory"))
+      memory = true;
     else if (!std::strcmp(argv[a], "--single") && a + 3 < argc) {
       single_n = std::strtoull(argv[++a], nullptr, 10);
       single_eta = std::atof(argv[++a]);
@@ -154,7 +161,7 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: %s [--quick] [--occupancy X] [--seed S] [--no-scaling] [--no-table] "
-                   "[--single N ETA COLL]\n",
+                   "[--single N ETA COLL] [--memory]\n",
                    argv[0]);
       return 2;
     }
@@ -191,6 +198,18 @@ int main(int argc, char** argv) {
                 names[static_cast<int>(Simulation::default_pair_kernel())],
                 tuned ? "auto (below: the tuner's last winner/its rounds of trials)"
                       : prefetch_name(Simulation::default_prefetch()));
+  }
+
+  if (memory || single_n == 0) {
+    // Measured where the rates are (same CPU, just before them).
+    std::printf("memory latency, one dependent load through a working set of:");
+    for (const bench::MemoryLatency& m : bench::probe_memory())
+      std::printf(" %zu MiB %.0f ns;", m.bytes >> 20, m.ns_per_load);
+    std::printf(
+        " (the last-level cache serves this host where 16 MiB is well below 64 MiB; a large "
+        "system's rate depends on it)\n");
+    std::fflush(stdout);
+    if (single_n == 0 && memory) return 0;
   }
 
   bool ok = true;
