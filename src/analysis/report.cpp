@@ -101,7 +101,7 @@ struct Num {
   double se = kNaN;  ///< NaN: no error estimate (e.g. one realization)
   std::size_t n = 0;
   std::string over = "realizations";  ///< what n counts
-  std::string how;                    ///< how the SE was made, if not from the n themselves
+  std::string how{};                  ///< how the SE was made, if not from the n themselves
   bool ok() const { return finite(v); }
   double se0() const { return finite(se) ? se : 0.0; }
 };
@@ -851,9 +851,9 @@ Outcome measure_speed(Source& s, const Claim& c) {
     if (vd == Verdict::kDisagree)
       bad.push_back("u_p/u* = " + fpar(q.ratio) + ": " + fnum(v) + " vs " + fnum(ref));
     if (finite(v)) vals.push_back(v);
-    o.detail_rows.push_back({fpar(q.ratio), fpar(q.up), show(Num{q.D, q.D_se, q.n}), fnum(q.el_D),
-                             fnum(q.iso_D), fnum(q.D / q.up), q.n ? std::to_string(q.n) : "?",
-                             to_string(vd)});
+    o.detail_rows.push_back({fpar(q.ratio), fpar(q.up), show(Num{.v = q.D, .se = q.D_se, .n = q.n}),
+                             fnum(q.el_D), fnum(q.iso_D), fnum(q.D / q.up),
+                             q.n ? std::to_string(q.n) : "?", to_string(vd)});
   }
   if (!vals.empty()) {
     const auto [mn, mx] = std::minmax_element(vals.begin(), vals.end());
@@ -880,8 +880,12 @@ PullbackData pullback_of(Source& s, const std::string& run, Missing& m) {
   const json* j = s.json_file(rel, m);
   PullbackData d;
   d.present = jbool(j, rel, "pullback_present", m);
-  d.depth = {jopt(j, "pullback_depth"), jopt(j, "pullback_depth_stderr"), s.realizations(run)};
-  d.time = {jopt(j, "pullback_time"), jopt(j, "pullback_time_stderr"), s.realizations(run)};
+  d.depth = Num{.v = jopt(j, "pullback_depth"),
+                .se = jopt(j, "pullback_depth_stderr"),
+                .n = s.realizations(run)};
+  d.time = Num{.v = jopt(j, "pullback_time"),
+               .se = jopt(j, "pullback_time_stderr"),
+               .n = s.realizations(run)};
   d.largest_drop = jopt(j, "pullback_largest_drop");
   d.threshold = jopt(j, "pullback_threshold");
   return d;
@@ -1019,8 +1023,9 @@ Outcome measure_headline_time(Source& s, const Claim& c) {
       v = Verdict::kDisagree;
       o.note = "the front never recedes, so there is no re-acceleration to time";
     } else if (present) {
-      const Num t{jnum(j, rel, "pullback_time", o.missing), jopt(j, "pullback_time_stderr"),
-                  s.realizations("headline")};
+      const Num t{.v = jnum(j, rel, "pullback_time", o.missing),
+                  .se = jopt(j, "pullback_time_stderr"),
+                  .n = s.realizations("headline")};
       v = band_verdict(t.v, t.se, lo, hi);
       if (t.ok()) o.ours = "t = " + show(t) + " τ1";
       if (v == Verdict::kDisagree)
@@ -1033,7 +1038,7 @@ Outcome measure_headline_time(Source& s, const Claim& c) {
       v = Verdict::kDisagree;
       o.note = "no particle path shows a pressure rise after its post-shock minimum";
     } else if (j) {
-      const Num t{jnum(j, rel, "repressurization_time", o.missing), kNaN, 0};
+      const Num t{.v = jnum(j, rel, "repressurization_time", o.missing), .se = kNaN, .n = 0};
       v = band_verdict(t.v, t.se, lo, hi);
       if (t.ok())
         o.ours = "t = " + fnum(t.v) + " τ1 at ξ = " + fnum(jopt(j, "repressurization_xi")) +
@@ -1065,8 +1070,9 @@ Outcome measure_unstable(Source& s, const Claim&) {
     Missing mr;
     const json* j = s.json_file(rel, mr);
     const auto u = jbool(j, rel, "unstable", mr);
-    const Num ev{jopt(j, "late_excess_variance"), jopt(j, "late_excess_variance_stderr"),
-                 s.realizations(run)};
+    const Num ev{.v = jopt(j, "late_excess_variance"),
+                 .se = jopt(j, "late_excess_variance_stderr"),
+                 .n = s.realizations(run)};
     const bool judged = r != "1.0";
     if (judged) {
       o.parts.push_back(u ? (*u ? Verdict::kAgree : Verdict::kDisagree) : Verdict::kNotMeasured);
@@ -1128,7 +1134,7 @@ Outcome measure_fingers(Source& s, const Claim&) {
       const double d = val[2].v - val[0].v, se = std::hypot(val[0].se0(), val[2].se0());
       diffs.push_back(d);
       ses.push_back(se);
-      dcell = show(Num{d, se, 0, ""});
+      dcell = show(Num{.v = d, .se = se, .n = 0, .over = ""});
     }
     o.detail_rows.push_back({r, val[0].ok() ? show(val[0]) : "missing",
                              val[1].ok() ? show(val[1]) : "missing",
@@ -1141,9 +1147,9 @@ Outcome measure_fingers(Source& s, const Claim&) {
     for (double e : ses) s2 += e * e;
     const double pooled_se = std::sqrt(s2) / static_cast<double>(diffs.size());
     v = positive_verdict(pooled, pooled_se > 0 ? pooled_se : kNaN);
-    o.ours =
-        "mean λ(0.95) − λ(0.80) = " + show(Num{pooled, pooled_se, diffs.size(), "u_p/u* pairs"}) +
-        " λ1";
+    o.ours = "mean λ(0.95) − λ(0.80) = " +
+             show(Num{.v = pooled, .se = pooled_se, .n = diffs.size(), .over = "u_p/u* pairs"}) +
+             " λ1";
     if (v == Verdict::kDisagree)
       o.note = pooled > 0 ? "the trend has the paper's sign but is within 2 SE (not significant); "
                           : "the trend is reversed: longer wavelength at lower ε; ";
@@ -1186,7 +1192,7 @@ Outcome measure_ratio_trend(Source& s, const Claim& c) {
       const double se = std::hypot(val[0].se0(), val[top].se0());
       v = positive_verdict(d, se > 0 ? se : kNaN);
       const std::string vs = top < 3 ? std::string(" (vs ") + kGridR[top + 1] + ")" : "";
-      dcell = show(Num{d, se, 0, ""}) + vs;
+      dcell = show(Num{.v = d, .se = se, .n = 0, .over = ""}) + vs;
       shown.push_back("ε " + std::string(e) + ": " + fnum(d) + " ± " + fnum(se, 2) + vs);
       if (v == Verdict::kDisagree)
         bad.push_back("ε " + std::string(e) + (d > 0 ? " (within 2 SE)" : " (reversed)"));
@@ -1258,8 +1264,9 @@ Outcome measure_wavelength_vs_zone(Source& s, const Claim&) {
   }
   if (!q.empty()) {
     const auto [mn, mx] = std::minmax_element(q.begin(), q.end());
-    o.ours = "λ/width = " + show(Num{mean_of(q), stderr_of(q), q.size(), "runs"}) + ", range " +
-             fnum(*mn) + " – " + fnum(*mx);
+    o.ours = "λ/width = " +
+             show(Num{.v = mean_of(q), .se = stderr_of(q), .n = q.size(), .over = "runs"}) +
+             ", range " + fnum(*mn) + " – " + fnum(*mx);
   }
   if (runs.empty()) {
     o.missing.merge(mu);
@@ -1460,11 +1467,11 @@ Outcome measure_hugoniot(Source& s, const Claim& c) {
                       fnum(isotherm ? pi : pe));
     }
     o.parts.push_back(v);
-    o.detail_rows.push_back({fpar(q.ratio), q.registration.empty() ? "?" : q.registration,
-                             finite(frac) ? pct(frac) : "missing", fnum(q.V),
-                             finite(q.p) ? show(Num{q.p, q.p_se, q.n}) : "nan", fnum(pe), fnum(pi),
-                             fnum(q.rho) + " / " + fnum(q.el_rho) + " / " + fnum(q.iso_rho),
-                             to_string(v)});
+    o.detail_rows.push_back(
+        {fpar(q.ratio), q.registration.empty() ? "?" : q.registration,
+         finite(frac) ? pct(frac) : "missing", fnum(q.V),
+         finite(q.p) ? show(Num{.v = q.p, .se = q.p_se, .n = q.n}) : "nan", fnum(pe), fnum(pi),
+         fnum(q.rho) + " / " + fnum(q.el_rho) + " / " + fnum(q.iso_rho), to_string(v)});
   }
   if (used > 0)
     o.ours = std::to_string(used) + (used == 1 ? " point" : " points") +
