@@ -50,7 +50,11 @@ class CalendarQueue {
   /// The far tier pays only where the lists' random nodes miss every cache: from this many ids
   /// (whole process, pinned, against lists throughout, spans of 2^10: N = 10^6 at eta 0.1 1.05x,
   /// 400,000 1.02x, but a 120,000-disk shock 0.96x and the 30,000-disk headline 0.96x). Below
-  /// it the whole window is one span: no far entries, the lists of old.
+  /// it the whole window is one span: no far entries, the lists of old. Retried for the shock
+  /// on a host whose last-level cache did not serve (a chase through 16 MiB as slow as through
+  /// 64 MiB, ~180 ns), where every list touch goes to DRAM: spans of 2^10 took 1.014x (0.82-1.20,
+  /// 5 pairs) and 0.984x (0.83-1.19, 10 pairs) the time of one span, and the bound at 2^16 ids
+  /// (spans of 2^12) 0.98x (0.80-1.08, 5 pairs): no gain in setting it lower (2026-12-25).
   static constexpr std::size_t kFarTierMinIds = std::size_t{1} << 19;
   /// kFineBucketsLog2, or one span for the whole window below kFarTierMinIds ids.
   static constexpr int kAutoSpans = -1;
