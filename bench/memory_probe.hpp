@@ -1,10 +1,11 @@
 #pragma once
 // The host's memory latency as a benchmark sees it: the time of one dependent load (a pointer
 // chase) through working sets of growing size. A rate of a large system means little without
-// it: on this shared VM the same 120,000-disk shock (~12 MB of engine state touched at random)
-// ran 4.4x the headline's time on a day the last-level cache served it and 6-7x on a day a chase
-// through 4 MiB already took as long as one through 64 MiB (~180 ns: the cache was not ours).
-// Printed by `make bench` and `bench_engine --memory` beside the rates.
+// it: on this shared VM the same 120,000-disk shock (its positions alone 3.8 MB, touched at
+// random) ran 4.4x the headline's time on 2026-12-24 and 5.3-7.7x on 2026-12-25, when a chase
+// through 16 MiB took as long as one through 64 MiB in every probe (155-231 ns: the last-level
+// cache was not serving this VM). Printed by `make bench` and `bench_engine --memory` beside
+// the rates.
 #include <algorithm>
 #include <chrono>
 #include <cstddef>
