@@ -2,10 +2,11 @@
 // The host's memory latency as a benchmark sees it: the time of one dependent load (a pointer
 // chase) through working sets of growing size. A rate of a large system means little without
 // it: on this shared VM the same 120,000-disk shock (its positions alone 3.8 MB, touched at
-// random) ran 4.4x the headline's time on 2026-12-24 and 5.3-7.7x on 2026-12-25, when a chase
-// through 16 MiB took as long as one through 64 MiB in every probe (155-231 ns: the last-level
-// cache was not serving this VM). Printed by `make bench` and `bench_engine --memory` beside
-// the rates.
+// random) ran 4.4x the headline's time on 2026-12-24 and 4.35-7.72x on 2026-12-25 (46 pairs),
+// when its time followed the latency through 16 MiB (correlation 0.80): 33.6 s where that was
+// under 150 ns (the last-level cache serving part of it), 50.5 s where it was as slow as
+// through 64 MiB (150-230 ns: the cache was not serving this VM). Printed by `make bench` and
+// `bench_engine --memory` beside the rates.
 #include <algorithm>
 #include <chrono>
 #include <cstddef>
