@@ -1,5 +1,5 @@
 # The two commands a new user needs: `make run` and `make test`.
-.PHONY: deps build python run test validate bench asan soak paper format clean
+.PHONY: deps build python run test validate bench bench-wide asan soak paper format clean
 JOBS ?= 2
 FULL ?= 0
 deps:
@@ -24,6 +24,11 @@ validate: build
 BENCH_CPU ?=
 bench: build
 	$(if $(BENCH_CPU),taskset -c $(BENCH_CPU)) ./build/bin/bench_engine
+# The wide channel against the headline, PAIRS interleaved pairs with the memory probe beside them
+# (bench/wide_channel.sh; pinned to BENCH_CPU, default 1; 35-90 s a pair here).
+PAIRS ?= 5
+bench-wide: build
+	./bench/wide_channel.sh $(PAIRS) $(or $(BENCH_CPU),1)
 soak: build
 	./build/bin/soak --collisions $(or $(COLLISIONS),1e9)
 asan: deps

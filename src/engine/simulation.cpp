@@ -21,7 +21,11 @@ namespace {
 // the clock must stay small for |vx t| to stay small next to the box: round-off in positions is
 // then at the level of a few free flights.
 constexpr double kRebaseAfter = 16.0;
-// Spatial re-sort of the internal disk order every this many events per disk.
+// Spatial re-sort of the internal disk order every this many events per disk. (The interval
+// changes no output. Measured on the wide channel, N = 120,000, whole process, pinned,
+// 2026-12-25: every 8 events per disk 1.16x slower (4 pairs), every 128 1.02x (0.96-1.18,
+// 4 pairs): a disk crosses ~0.6 cells per event, so its record leaves its cell's neighbours in
+// memory within a few events per disk whatever the interval.)
 constexpr std::uint64_t kResortEventsPerDisk = 32;
 
 // On x86 an asm statement, the instruction GCC emits for __builtin_prefetch(p, 1, 3): GCC 12
@@ -744,6 +748,10 @@ std::span<const CellGrid::Image> Simulation::pending_images(const Ev& e,
 //   4 candidates      the records of the disks in j's cells
 // Each stage reads only what an earlier stage fetched, so none of them stalls. (Fetching the
 // partner's cells, candidates and queue neighbours as well measured no faster at N = 10^6.)
+// The walk's event pops 1-25 events after it is reached (the mode 11, in the headline and the
+// wide channel alike), so stages one event apart finish well before it. Spacing them out does
+// not pay: neighbourhood and candidates 2 and 4 events after the walk 1.035x slower, 4 and 7
+// 1.074x (the wide channel to 6 tau1, deep, 4 pairs each, 2026-12-25).
 void Simulation::prefetch_cell_record(std::int32_t j) const {
   const Ev& e = ev_[j];
   prefetch(grid_.info_address(e.cell));
