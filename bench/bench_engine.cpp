@@ -7,7 +7,8 @@
 //          collision, wall time of the measured segment.
 // Table 2: cost per collision (ns) against N at eta = 0.1.
 // Both report Simulation::bytes_per_disk(). Before them, the host's memory latency (a pointer
-// chase through 1-64 MiB, bench/memory_probe.hpp): a large system's rate depends on it.
+// chase through 1-64 MiB, bench/memory_probe.hpp): a large system's rate depends on it; and how
+// many misses the core keeps in flight (1-32 chases at once through 64 MiB).
 //   ./build/bin/bench_engine --memory        the latency line alone
 //   ./build/bin/bench_engine --memory --single N ETA COLL   the line, then the one run
 // The measured run is split into segments; the rate printed is the median over segments (the
@@ -208,6 +209,12 @@ int main(int argc, char** argv) {
     std::printf(
         " (the last-level cache serves this host where 16 MiB is well below 64 MiB; a large "
         "system's rate depends on it)\n");
+    const std::vector<bench::MemoryParallelism> par = bench::probe_parallelism();
+    std::printf("misses in flight, independent chases through 64 MiB, time per load:");
+    for (const bench::MemoryParallelism& m : par)
+      std::printf(" %zu chase%s %.1f ns;", m.chases, m.chases == 1 ? "" : "s", m.ns_per_load);
+    std::printf(" (%.1fx the one chase's rate with 32)\n",
+                par.front().ns_per_load / par.back().ns_per_load);
     std::fflush(stdout);
     if (single_n == 0 && memory) return 0;
   }
