@@ -28,7 +28,7 @@ bench: build
 # (bench/wide_channel.sh; pinned to BENCH_CPU, default 1; 35-90 s a pair here).
 PAIRS ?= 5
 bench-wide: build
-	./bench/wide_channel.sh $(PAIRS) $(or $(BENCH_CPU),1)
+	./bench/wide_channel.sh '$(PAIRS)' '$(or $(BENCH_CPU),1)'
 soak: build
 	./build/bin/soak --collisions $(or $(COLLISIONS),1e9)
 asan: deps

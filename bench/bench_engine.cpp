@@ -9,8 +9,8 @@
 // Both report Simulation::bytes_per_disk(). Before them, the host's memory latency (a pointer
 // chase through 1-64 MiB, bench/memory_probe.hpp): a large system's rate depends on it; and how
 // many misses the core keeps in flight (1-32 chases at once through 64 MiB).
-//   ./build/bin/bench_engine --memory        the latency line alone
-//   ./build/bin/bench_engine --memory --single N ETA COLL   the line, then the one run
+//   ./build/bin/bench_engine --memory        the two memory lines alone
+//   ./build/bin/bench_engine --memory --single N ETA COLL   the two lines, then the one run
 // The measured run is split into segments; the rate printed is the median over segments (the
 // machine is noisy), with the best segment alongside.
 #include <sched.h>
@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
   std::size_t single_n = 0;  // --single N ETA COLL: one run, for profiling
   double single_eta = 0;
   std::uint64_t single_coll = 0;
-  bool memory = false;  // --memory: the latency line (alone, or before --single's run)
+  bool memory = false;  // --memory: the two memory lines (alone, or before --single's run)
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--quick"))
       quick = true;

@@ -28,7 +28,7 @@ struct MemoryLatency {
 
 // `bytes` of 64-byte lines linked in one random cycle through all of them (Sattolo's shuffle),
 // on huge pages like the engine's arrays so the TLB does not count; `order` is the cycle's
-// sequence of lines.
+// sequence of lines, and the untimed lap that checks it ends at line 0, order[end].
 struct alignas(64) ChaseLine {
   std::uint64_t next;
   unsigned char pad[56];
@@ -36,6 +36,7 @@ struct alignas(64) ChaseLine {
 struct ChaseCycle {
   HugeVector<ChaseLine> lines;
   std::vector<std::uint32_t> order;
+  std::size_t end = 0;
 };
 inline ChaseCycle chase_cycle(std::size_t bytes, std::uint64_t seed) {
   const std::size_t n = std::max<std::size_t>(bytes / sizeof(ChaseLine), 2);
@@ -43,7 +44,10 @@ inline ChaseCycle chase_cycle(std::size_t bytes, std::uint64_t seed) {
   for (std::size_t k = 0; k < n; ++k) c.order[k] = static_cast<std::uint32_t>(k);
   Rng rng(seed);
   for (std::size_t k = n - 1; k > 0; --k) std::swap(c.order[k], c.order[rng.below(k)]);
-  for (std::size_t k = 0; k < n; ++k) c.lines[c.order[k]].next = c.order[(k + 1) % n];
+  for (std::size_t k = 0; k < n; ++k) {
+    c.lines[c.order[k]].next = c.order[(k + 1) % n];
+    if (c.order[k] == 0) c.end = k;
+  }
   std::uint64_t p = c.lines[0].next;
   std::size_t lap = 1;
   for (; p != 0; ++lap) p = c.lines[p].next;
@@ -51,14 +55,15 @@ inline ChaseCycle chase_cycle(std::size_t bytes, std::uint64_t seed) {
   return c;
 }
 
-// K chases at once through the cycle, started K equal arcs apart (they never meet): `loads`
-// timed loads in all, after the untimed lap of chase_cycle. Returns the time per load; with
-// K = 1 that is the latency, with more it shows how many misses the core keeps in flight.
+// K chases at once through the cycle, started K equal arcs apart (they never meet), the first
+// where the untimed lap ended (so the first timed loads go to the lines it touched longest
+// ago): `loads` timed loads in all. Returns the time per load; with K = 1 that is the latency,
+// with more it shows how many misses the core keeps in flight.
 template <std::size_t K>
 double chase_ns_per_load(const ChaseCycle& c, std::size_t loads) {
   const std::size_t n = c.lines.size();
   std::uint64_t p[K];
-  for (std::size_t k = 0; k < K; ++k) p[k] = c.order[k * n / K];
+  for (std::size_t k = 0; k < K; ++k) p[k] = c.order[(c.end + k * n / K) % n];
   const auto t0 = std::chrono::steady_clock::now();
   for (std::size_t r = 0; r < loads / K; ++r)
     for (std::size_t k = 0; k < K; ++k) p[k] = c.lines[p[k]].next;
@@ -81,9 +86,10 @@ inline std::vector<MemoryLatency> probe_memory() {
 }
 
 // Misses in flight: 1, 4, 8, 16 and 32 independent chases through 64 MiB (beyond any cache this VM
-// gets), the time per load of each (about 0.6 s). An event of a large system issues some 40
-// prefetches and loads to lines beyond the L2; where 16 chases take a sixteenth of one chase's
-// time per load, the core keeps them all in flight.
+// gets), the time per load of each (about 0.8 s). The one chase is timed again here, on the
+// same cycle as the others, so the ratios are of one cycle's numbers. An event of a large system
+// issues some 40 prefetches and loads to lines beyond the L2; where 16 chases take a sixteenth of
+// one chase's time per load, the core keeps them all in flight.
 struct MemoryParallelism {
   std::size_t chases = 0;
   double ns_per_load = 0;

@@ -9,29 +9,37 @@
 # collisions), whole process, one after the other, pinned to CPU (default 1) when taskset is
 # there. Before and after each pair, `bench_engine --memory` measures one dependent load through
 # 16 and 64 MiB. Prints a line per pair and the medians. What to read off it:
-#   - the ratio is near 4 (linear cost) only while the wide channel's state (about 23 MB)
-#     is served by the last-level cache: then 16 MiB reads well below 64 MiB;
+#   - the ratio comes near 4 (linear cost) only while the last-level cache serves the wide
+#     channel's hot state (about 15 MB): then 16 MiB reads well below 64 MiB (4.4-4.6x on
+#     2026-12-24; 5.42x in the pairs of 2026-12-25 where the cache served part of it);
 #   - where 16 MiB costs as much as 64 MiB (this VM's neighbours hold the cache), the wide channel
 #     runs from DRAM beyond the 1 MiB L2 while most of the headline's position records still fit
-#     there, and the ratio is 5.5-6.5 on this machine (README, "Measured").
+#     there: medians of 5.9-6.9x on this machine, single pairs 4.35-7.92x (README, "Measured").
+# The wide channel is the one issue 18 names (aspect ratio 2.5125 as given there, Ly = 69
+# lambda1).
 # The medians are of the pairs' own ratios. Needs build/bin/hardshock and bench_engine (make
 # build); writes only to a temporary directory, removed at the end.
 set -eu
+if [ $# -gt 2 ]; then
+  echo "wide_channel.sh: $# arguments given: allowed at most 2 (PAIRS, CPU)" >&2
+  exit 2
+fi
 PAIRS=${1:-5}
 CPU=${2:-1}
-case $PAIRS in '' | *[!0-9]* | 0)
-  echo "wide_channel.sh: PAIRS = '$PAIRS' is not allowed (a whole number >= 1)" >&2
+case $PAIRS in '' | *[!0-9]* | 0* | ?????*)
+  echo "wide_channel.sh: PAIRS = '$PAIRS' is out of range: allowed 1-9999" >&2
   exit 2
   ;;
 esac
-case $CPU in '' | *[!0-9]*)
-  echo "wide_channel.sh: CPU = '$CPU' is not allowed (a processor number, 0-$(($(nproc) - 1)))" >&2
-  exit 2
-  ;;
-esac
-if [ "$CPU" -ge "$(nproc)" ]; then
-  echo "wide_channel.sh: CPU = $CPU is not allowed (a processor number, 0-$(($(nproc) - 1)))" >&2
-  exit 2
+PIN=""
+if command -v taskset >/dev/null 2>&1; then
+  allowed=$(taskset -pc $$ | sed 's/.*: *//')
+  case $CPU in '' | *[!0-9]* | ????*) ok=no ;; *) ok=yes ;; esac
+  if [ $ok = no ] || ! taskset -c "$CPU" true 2>/dev/null; then
+    echo "wide_channel.sh: CPU (BENCH_CPU) = '$CPU' is out of range: allowed $allowed" >&2
+    exit 2
+  fi
+  PIN="taskset -c $CPU"
 fi
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN=$ROOT/build/bin/hardshock
@@ -39,21 +47,31 @@ BENCH=$ROOT/build/bin/bench_engine
 for b in "$BIN" "$BENCH"; do
   [ -x "$b" ] || { echo "wide_channel.sh: $b is missing (make build)" >&2; exit 2; }
 done
-PIN=""
-command -v taskset >/dev/null 2>&1 && PIN="taskset -c $CPU"
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
+trap 'exit 130' INT
+trap 'exit 143' TERM HUP
 
-# "16 MiB X ns; 64 MiB Y ns" of one probe.
+# "X Y": the 16 and 64 MiB latencies (ns) of one probe.
 probe() {
-  $PIN "$BENCH" --memory | sed -n 's/.*16 MiB \([0-9]*\) ns; 64 MiB \([0-9]*\) ns.*/\1 \2/p'
+  out=$($PIN "$BENCH" --memory) || exit 1
+  v=$(printf '%s\n' "$out" | sed -n 's/.*16 MiB \([0-9]*\) ns; 64 MiB \([0-9]*\) ns.*/\1 \2/p')
+  if [ -z "$v" ]; then
+    echo "wide_channel.sh: bench_engine --memory printed no 16 and 64 MiB latencies" >&2
+    exit 1
+  fi
+  echo "$v"
 }
 # Wall seconds of one realization; the arguments are added to the headline's.
 realization() {
   rm -rf "$TMP/out"
   t0=$(date +%s.%N)
   $PIN "$BIN" run "$ROOT/paper/headline.toml" --set run.realizations=1 "$@" --out "$TMP/out" \
-    >/dev/null 2>"$TMP/err" || { cat "$TMP/err" >&2; exit 1; }
+    >/dev/null 2>"$TMP/err" || {
+    echo "wide_channel.sh: this realization failed: hardshock run $*" >&2
+    cat "$TMP/err" >&2
+    exit 1
+  }
   t1=$(date +%s.%N)
   echo "$t0 $t1" | awk '{printf "%.2f", $2 - $1}'
 }
@@ -69,13 +87,14 @@ while [ "$p" -le "$PAIRS" ]; do
   after=$(probe)
   ratio=$(echo "$head $wide" | awk '{printf "%.2f", $2 / $1}')
   echo "$p $before $head $wide $ratio $after" | awk \
-    '{printf "%4d  %8s/%-12s  %10s  %6s  %5s  %8s/%s\n", $1, $2, $3, $4, $5, $6, $7, $8}'
+    '{printf "%4d  %9s/%-9s  %10s  %6s  %5s  %11s/%s\n", $1, $2, $3, $4, $5, $6, $7, $8}'
   echo "$head $wide $ratio" >>"$TMP/rows"
   p=$((p + 1))
 done
 # Medians, column by column.
 median() {
-  sort -g | awk '{v[NR] = $1} END {printf "%.2f", NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'
+  sort -n | awk '{v[NR] = $1}
+    END {printf "%.2f", NR % 2 ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'
 }
-echo "median: headline $(cut -d' ' -f1 "$TMP/rows" | median) s, wide $(cut -d' ' -f2 "$TMP/rows" | median) s," \
-  "ratio $(cut -d' ' -f3 "$TMP/rows" | median) (goal of issue 18: at most 4.5)"
+col() { cut -d' ' -f"$1" "$TMP/rows" | median; }
+echo "median: headline $(col 1) s, wide $(col 2) s, ratio $(col 3) (goal of issue 18: at most 4.5)"

@@ -41,9 +41,10 @@ class CalendarQueue {
   /// the sorted current block stays short (insertion is O(k)), fewer buckets means fewer empty
   /// ones to step over, and the prefetch walk ahead lands nearer the coming events (measured
   /// with bench_engine: +7% at N = 32,400, +12% at N = 10^6 over two; 16 is no better).
-  /// In the wide channel (N = 120,000) `insert` waits on the bucket head it reads; fewer,
-  /// fuller buckets did not help: 32 measured 1.060x (0.95-1.15) and 4 0.985x (0.79-1.14), the
-  /// wide channel to 6 tau1, 4 pairs each, pinned, 2026-12-25 (the pops are the same).
+  /// In the wide channel (N = 120,000) `insert` waits on the bucket head it reads; neither
+  /// fuller buckets (32: 1.060x the time, 0.95-1.15) nor emptier ones (4: 0.985x, 0.79-1.14)
+  /// helped beyond the host's spread (the wide channel to 6 tau1, 4 pairs each, pinned,
+  /// 2026-12-25; the pops are the same).
   static constexpr double kEventsPerBucket = 8.0;
 
   CalendarQueue() = default;

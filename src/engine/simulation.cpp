@@ -749,9 +749,10 @@ std::span<const CellGrid::Image> Simulation::pending_images(const Ev& e,
 // Each stage reads only what an earlier stage fetched, so none of them stalls. (Fetching the
 // partner's cells, candidates and queue neighbours as well measured no faster at N = 10^6.)
 // The walk's event pops 1-25 events after it is reached (the mode 11, in the headline and the
-// wide channel alike), so stages one event apart finish well before it. Spacing them out does
-// not pay: neighbourhood and candidates 2 and 4 events after the walk 1.035x slower, 4 and 7
-// 1.074x (the wide channel to 6 tau1, deep, 4 pairs each, 2026-12-25).
+// wide channel alike; 7-8% within 3 events), so for all but those the stages, 1, 2 and 3
+// events after the walk, finish before it pops. Spacing them out does not pay: neighbourhood
+// and candidates 2 and 4 events after the walk 1.035x slower, 4 and 7 1.074x (the wide channel
+// to 6 tau1, deep, 4 pairs each, 2026-12-25).
 void Simulation::prefetch_cell_record(std::int32_t j) const {
   const Ev& e = ev_[j];
   prefetch(grid_.info_address(e.cell));
