@@ -213,8 +213,8 @@ int main(int argc, char** argv) {
     std::printf("misses in flight, independent chases through 64 MiB, time per load:");
     for (const bench::MemoryParallelism& m : par)
       std::printf(" %zu chase%s %.1f ns;", m.chases, m.chases == 1 ? "" : "s", m.ns_per_load);
-    std::printf(" (%.1fx the one chase's rate with 32)\n",
-                par.front().ns_per_load / par.back().ns_per_load);
+    std::printf(" (%.1fx the one chase's rate with %zu)\n",
+                par.front().ns_per_load / par.back().ns_per_load, par.back().chases);
     std::fflush(stdout);
     if (single_n == 0 && memory) return 0;
   }
